@@ -1,0 +1,13 @@
+# scenarios: thin executables that wire library parts together (one .cpp each).
+file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kneesim-*.cpp)
+foreach(src ${SCENARIO_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE knee_plugin)
+  if(TARGET CLI11::CLI11)
+    target_link_libraries(${name} PRIVATE CLI11::CLI11)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    KNEESIM_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
