@@ -7,6 +7,7 @@ set(KNEESIM_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/../shared/reference" CACHE PATH
 find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(TEST_SOURCES)
 add_executable(kneesim_tests ${TEST_SOURCES})
 target_link_libraries(kneesim_tests PRIVATE knee_plugin GTest::gtest_main)
 target_compile_definitions(kneesim_tests PRIVATE
@@ -16,6 +17,7 @@ target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(kneesim_tests DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 900 ENVIRONMENT "KNEESIM_REFERENCE_DIR=${KNEESIM_REFERENCE_DIR}")
+endif()
 
 file(GLOB PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(py ${PY_TESTS})
