@@ -1,0 +1,82 @@
+#pragma once
+// KneeModel: builds and owns the Simbody system a ModelSpec describes — bodies,
+// joints (weld, 6-dof tibiofemoral, 1-dof patellofemoral), the ligament set with
+// its wrap spheres, the femur-cartilage-on-plateau contact and the Thelen
+// muscles — and gives name-free handles to each part for hot loops.
+//
+// Build order matters for ligament slack lengths (seed Chapter 3: "the model was
+// put into a reference configuration and the length of each ligament retrieved"):
+// the system is realized once at the reference configuration (every coordinate
+// at its default: full extension, patella at its extension position), the slack
+// lengths l0 = l_ref / (1 + e_ref) are set, and topology is realized again.
+#include "kneesim/ModelSpec.h"
+
+#include <simbody/Simbody.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kneesim {
+
+class LigamentSet;
+class CartilageContact;
+class ThelenMuscle;
+
+class KneeModel {
+public:
+    /// Build the system (throws InputError for inconsistent data, e.g. a mesh
+    /// that cannot be read).
+    explicit KneeModel(const ModelSpec& spec);
+    ~KneeModel();
+    KneeModel(const KneeModel&) = delete;
+    KneeModel& operator=(const KneeModel&) = delete;
+
+    const ModelSpec& spec() const { return spec_; }
+    SimTK::MultibodySystem& system() { return system_; }
+    const SimTK::MultibodySystem& system() const { return system_; }
+    SimTK::SimbodyMatterSubsystem& matter() { return matter_; }
+    const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+    SimTK::GeneralForceSubsystem& forces() { return forces_; }
+
+    /// A body by name ("ground" included); throws std::out_of_range naming it.
+    const SimTK::MobilizedBody& body(const std::string& name) const;
+    bool hasBody(const std::string& name) const { return bodies_.count(name) != 0; }
+
+    bool hasTibiofemoralJoint() const { return tibiofemoral_.isInSubsystem(); }
+    const SimTK::MobilizedBody::Bushing& tibiofemoral() const { return tibiofemoral_; }
+    bool hasPatellofemoralJoint() const { return patellofemoral_.isInSubsystem(); }
+    const SimTK::MobilizedBody::FunctionBased& patellofemoral() const { return patellofemoral_; }
+    /// Patella origin y in the femur frame (m) = ty0 + q.
+    double patellaTy(const SimTK::State& s) const;
+
+    /// Null when the model has none.
+    const LigamentSet* ligaments() const { return ligaments_.get(); }
+    const CartilageContact* contact() const { return contact_.get(); }
+    int getNumMuscles() const { return int(muscles_.size()); }
+    const ThelenMuscle& muscle(int i) const { return *muscles_[i]; }
+    int findMuscle(const std::string& name) const;  ///< -1 if absent
+
+    /// The default state (reference configuration) with muscle activations at
+    /// their defaults and fiber lengths in static equilibrium; realized to Position.
+    SimTK::State initialState() const;
+
+    /// Put muscle fibers in static equilibrium at the state's configuration.
+    void equilibrateMuscles(SimTK::State& s) const;
+
+private:
+    ModelSpec spec_;
+    SimTK::MultibodySystem system_;
+    SimTK::SimbodyMatterSubsystem matter_;
+    SimTK::GeneralForceSubsystem forces_;
+    std::map<std::string, SimTK::MobilizedBody> bodies_;
+    SimTK::MobilizedBody::Bushing tibiofemoral_;
+    SimTK::MobilizedBody::FunctionBased patellofemoral_;
+    double patellaTy0_m_ = 0;
+    std::unique_ptr<LigamentSet> ligaments_;
+    std::unique_ptr<CartilageContact> contact_;
+    std::vector<std::unique_ptr<ThelenMuscle>> muscles_;
+};
+
+}  // namespace kneesim
