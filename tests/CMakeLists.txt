@@ -39,3 +39,9 @@ if(KNEESIM_BUILD_BENCHMARKS)
       KNEESIM_REFERENCE_DIR="${KNEESIM_REFERENCE_DIR}")
   endif()
 endif()
+
+# Packaging: a separate project finds the installed KneeSim and runs.
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 900)

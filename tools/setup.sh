@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Install what is missing (Debian 12, as root), then configure and build kneesim.
+#   KNEESIM_BUILD_DIR  build directory (default: ./build)
+#   KNEESIM_JOBS       parallel build jobs (default: number of cores)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${KNEESIM_BUILD_DIR:-$here/build}
+jobs=${KNEESIM_JOBS:-$(nproc)}
+
+packages=(build-essential cmake pkg-config git
+          libsimbody-dev libeigen3-dev libassimp-dev coinor-libipopt-dev
+          libtomlplusplus-dev libcli11-dev
+          googletest libgtest-dev libbenchmark-dev
+          python3-matplotlib python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "kneesim setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "kneesim setup: these Debian packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs"
