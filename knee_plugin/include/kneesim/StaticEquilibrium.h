@@ -1,0 +1,42 @@
+#pragma once
+// Quasi-static equilibrium of chosen free coordinates: find q_free such that the
+// generalized applied forces on them (gravity, ligaments, contact, muscles at
+// their current fiber states, external loads) vanish with all speeds zero.
+// The other coordinates stay where the State has them (e.g. a prescribed
+// flexion angle). Damped Newton iteration with a forward-difference stiffness
+// matrix, a per-step move limit and a backtracking line search; it is the fast
+// alternative to a long damped forward simulation (seed Chapter 3: "the model
+// settled at an equilibrium position").
+#include <simbody/Simbody.h>
+
+#include <string>
+#include <vector>
+
+namespace kneesim {
+
+struct EquilibriumOptions {
+    double forceTolerance = 1e-3;   ///< max |generalized force| on free coords (N or N m)
+    int maxIterations = 200;
+    double maxStep = 0.002;         ///< max change of any free q per iteration (m or rad)
+    double finiteDifferenceStep = 1e-7;
+};
+
+struct EquilibriumResult {
+    bool converged = false;
+    int iterations = 0;
+    double residual = 0;            ///< max |generalized force| at the end
+    std::string message;
+};
+
+/// Solve in place. Requires qdot = u for the free coordinates' mobilizers (true
+/// for Bushing, FunctionBased, Pin, Slider, Gimbal): q and u indices coincide.
+/// Sets all u to zero. Forces are those realized at Stage::Dynamics.
+EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, SimTK::State& state,
+                                         const std::vector<SimTK::QIndex>& freeQ,
+                                         const EquilibriumOptions& options = {});
+
+/// Generalized applied forces at the state's configuration with u = 0 (the
+/// residual the solver drives to zero), full length nu.
+SimTK::Vector calcGeneralizedAppliedForces(const SimTK::MultibodySystem& system, const SimTK::State& state);
+
+}  // namespace kneesim
