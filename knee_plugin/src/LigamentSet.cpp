@@ -1,0 +1,325 @@
+#include "kneesim/LigamentSet.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "kneesim/BlankevoortLigamentLaw.h"
+
+using namespace SimTK;
+
+namespace kneesim {
+
+namespace {
+struct BundlePos {
+    Vec3 P{0}, Q{0}, C{0};  // origin, insertion, sphere centre, in Ground
+    SphereWrapPath path;
+    double strain = NaN;
+};
+struct PosCache {
+    std::vector<BundlePos> b;
+};
+struct VelCache {
+    std::vector<double> ldot, tension;
+};
+
+[[noreturn]] void bad(const std::string& what) {
+    throw std::invalid_argument("LigamentSet: " + what);
+}
+}  // namespace
+
+class LigamentSet::Impl : public Force::Custom::Implementation {
+public:
+    Impl(const SimbodyMatterSubsystem& matter, std::vector<LigamentBundle> b,
+         std::vector<WrapSphere> s)
+        : bundles(std::move(b)), spheres(std::move(s)) {
+        const int nb = matter.getNumBodies();
+        auto validBody = [nb](MobilizedBodyIndex i) { return i.isValid() && int(i) < nb; };
+        for (std::size_t j = 0; j < spheres.size(); ++j) {
+            const WrapSphere& w = spheres[j];
+            const std::string id = "wrap sphere " + std::to_string(j) + " '" + w.name + "': ";
+            if (!validBody(w.body))
+                bad(id + "body index is invalid (the matter subsystem has " +
+                    std::to_string(nb) + " bodies)");
+            if (!(std::isfinite(w.radius_m) && w.radius_m > 0))
+                bad(id + "radius must be finite and > 0 m, got " + std::to_string(w.radius_m));
+            if (!w.center_B.isFinite()) bad(id + "centre is not finite");
+            sphereMob.push_back(matter.getMobilizedBody(w.body));
+        }
+        for (std::size_t i = 0; i < bundles.size(); ++i) {
+            const LigamentBundle& L = bundles[i];
+            const std::string id = "bundle " + std::to_string(i) + " '" + L.name + "': ";
+            for (std::size_t k = 0; k < i; ++k)
+                if (bundles[k].name == L.name) bad(id + "duplicate bundle name");
+            if (!validBody(L.originBody))
+                bad(id + "origin body index is invalid (the matter subsystem has " +
+                    std::to_string(nb) + " bodies)");
+            if (!validBody(L.insertionBody))
+                bad(id + "insertion body index is invalid (the matter subsystem has " +
+                    std::to_string(nb) + " bodies)");
+            if (!L.origin_B.isFinite() || !L.insertion_B.isFinite())
+                bad(id + "origin/insertion station is not finite");
+            if (!(std::isfinite(L.stiffness_N) && L.stiffness_N >= 0))
+                bad(id + "stiffness must be finite and >= 0 N/strain, got " +
+                    std::to_string(L.stiffness_N));
+            if (!(std::isfinite(L.transitionStrain) && L.transitionStrain > 0))
+                bad(id + "transition strain eps1 must be finite and > 0, got " +
+                    std::to_string(L.transitionStrain));
+            if (!(std::isfinite(L.damping_Ns_per_m) && L.damping_Ns_per_m >= 0))
+                bad(id + "damping must be finite and >= 0 N s/m, got " +
+                    std::to_string(L.damping_Ns_per_m));
+            if (!(std::isfinite(L.referenceStrain) && L.referenceStrain > -1))
+                bad(id + "reference strain must be finite and > -1, got " +
+                    std::to_string(L.referenceStrain));
+            if (L.wrapSphere < -1 || L.wrapSphere >= int(spheres.size()))
+                bad(id + "wrap sphere index " + std::to_string(L.wrapSphere) +
+                    " out of range [-1, " + std::to_string(int(spheres.size()) - 1) + "]");
+            if (!std::isnan(L.slackLength_m) &&
+                !(std::isfinite(L.slackLength_m) && L.slackLength_m > 0))
+                bad(id + "slack length must be > 0 m (or NaN = not yet calibrated), got " +
+                    std::to_string(L.slackLength_m));
+            originMob.push_back(matter.getMobilizedBody(L.originBody));
+            insertionMob.push_back(matter.getMobilizedBody(L.insertionBody));
+        }
+    }
+
+    // ---- Force::Custom::Implementation ---------------------------------
+    void realizeTopology(State& s) const override {
+        firstMissingSlack = -1;
+        for (int i = 0; i < int(bundles.size()); ++i)
+            if (std::isnan(bundles[i].slackLength_m)) { firstMissingSlack = i; break; }
+        PosCache pc;
+        pc.b.resize(bundles.size());
+        VelCache vc;
+        vc.ldot.assign(bundles.size(), 0.0);
+        vc.tension.assign(bundles.size(), 0.0);
+        posCE = s.allocateLazyCacheEntry(subsys, Stage::Position, new Value<PosCache>(pc));
+        velCE = s.allocateLazyCacheEntry(subsys, Stage::Velocity, new Value<VelCache>(vc));
+    }
+
+    void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
+                   Vector&) const override {
+        if (firstMissingSlack >= 0)
+            throw std::logic_error("LigamentSet: bundle '" + bundles[firstMissingSlack].name +
+                                   "' has no slack length: call calibrateSlackLengths() or "
+                                   "setSlackLength(), then realizeTopology()");
+        const PosCache& pc = ensurePos(s);
+        const VelCache& vc = ensureVel(s);
+        for (int i = 0; i < int(bundles.size()); ++i) {
+            const double f = vc.tension[i];
+            if (!(f > 0)) continue;
+            const BundlePos& bp = pc.b[i];
+            const Vec3 FP = f * bp.path.dirAtP, FQ = f * bp.path.dirAtQ;
+            addAt(s, originMob[i], bp.P, FP, bodyForces);
+            addAt(s, insertionMob[i], bp.Q, FQ, bodyForces);
+            if (bp.path.wrapped)  // arc pressure resultant, through the centre
+                addAt(s, sphereMob[bundles[i].wrapSphere], bp.C, -(FP + FQ), bodyForces);
+        }
+    }
+
+    Real calcPotentialEnergy(const State& s) const override {
+        const PosCache& pc = ensurePos(s);
+        Real pe = 0;
+        for (int i = 0; i < int(bundles.size()); ++i) {
+            const LigamentBundle& L = bundles[i];
+            if (std::isnan(L.slackLength_m)) continue;
+            pe += blankevoort::potentialEnergy(pc.b[i].strain, L.slackLength_m, L.stiffness_N,
+                                               L.transitionStrain);
+        }
+        return pe;
+    }
+
+    // ---- caches ------------------------------------------------------------
+    const PosCache& ensurePos(const State& s) const {
+        if (s.isCacheValueRealized(subsys, posCE))
+            return Value<PosCache>::downcast(s.getCacheEntry(subsys, posCE)).get();
+        PosCache& pc = Value<PosCache>::updDowncast(s.updCacheEntry(subsys, posCE)).upd();
+        for (int i = 0; i < int(bundles.size()); ++i) {
+            const LigamentBundle& L = bundles[i];
+            BundlePos& bp = pc.b[i];
+            bp.P = originMob[i].findStationLocationInGround(s, L.origin_B);
+            bp.Q = insertionMob[i].findStationLocationInGround(s, L.insertion_B);
+            if (L.wrapSphere >= 0) {
+                const WrapSphere& w = spheres[L.wrapSphere];
+                bp.C = sphereMob[L.wrapSphere].findStationLocationInGround(s, w.center_B);
+                bp.path = wrapOverSphere(bp.P, bp.Q, bp.C, w.radius_m);
+            } else {
+                bp.path = straightPath(bp.P, bp.Q);
+            }
+            const double l0 = L.slackLength_m;
+            bp.strain = (bp.path.length - l0) / l0;  // NaN while l0 is unset
+        }
+        s.markCacheValueRealized(subsys, posCE);
+        return pc;
+    }
+
+    const VelCache& ensureVel(const State& s) const {
+        if (s.isCacheValueRealized(subsys, velCE))
+            return Value<VelCache>::downcast(s.getCacheEntry(subsys, velCE)).get();
+        const PosCache& pc = ensurePos(s);
+        VelCache& vc = Value<VelCache>::updDowncast(s.updCacheEntry(subsys, velCE)).upd();
+        for (int i = 0; i < int(bundles.size()); ++i) {
+            const LigamentBundle& L = bundles[i];
+            const BundlePos& bp = pc.b[i];
+            // dL/dt = dL/dP.vP + dL/dQ.vQ + dL/dC.vC with dL/dP = -dirAtP,
+            // dL/dQ = -dirAtQ, dL/dC = dirAtP + dirAtQ (only if wrapped): the
+            // path length depends only on the three points, so this is exact.
+            const Vec3 vP = originMob[i].findStationVelocityInGround(s, L.origin_B);
+            const Vec3 vQ = insertionMob[i].findStationVelocityInGround(s, L.insertion_B);
+            double ldot = -(~bp.path.dirAtP * vP) - (~bp.path.dirAtQ * vQ);
+            if (bp.path.wrapped) {
+                const Vec3 vC = sphereMob[L.wrapSphere].findStationVelocityInGround(
+                    s, spheres[L.wrapSphere].center_B);
+                ldot += ~(bp.path.dirAtP + bp.path.dirAtQ) * vC;
+            }
+            vc.ldot[i] = ldot;
+            vc.tension[i] = blankevoort::tension(bp.strain, ldot, L.stiffness_N,
+                                                 L.transitionStrain, L.damping_Ns_per_m);
+        }
+        s.markCacheValueRealized(subsys, velCE);
+        return vc;
+    }
+
+    // Spatial force of bundle i on body b, or zero.
+    SpatialVec bodyForce(const State& s, int i, MobilizedBodyIndex b) const {
+        const BundlePos& bp = ensurePos(s).b[i];
+        const double f = ensureVel(s).tension[i];
+        SpatialVec F(Vec3(0), Vec3(0));
+        auto add = [&](const MobilizedBody& m, const Vec3& p, const Vec3& force) {
+            if (m.getMobilizedBodyIndex() != b) return;
+            F[0] += (p - m.getBodyOriginLocation(s)) % force;
+            F[1] += force;
+        };
+        if (!(f > 0)) return F;
+        add(originMob[i], bp.P, f * bp.path.dirAtP);
+        add(insertionMob[i], bp.Q, f * bp.path.dirAtQ);
+        if (bp.path.wrapped)
+            add(sphereMob[bundles[i].wrapSphere], bp.C,
+                -f * (bp.path.dirAtP + bp.path.dirAtQ));
+        return F;
+    }
+
+    static void addAt(const State& s, const MobilizedBody& m, const Vec3& p_G, const Vec3& F_G,
+                      Vector_<SpatialVec>& bodyForces) {
+        SpatialVec& sv = bodyForces[m.getMobilizedBodyIndex()];
+        sv[0] += (p_G - m.getBodyOriginLocation(s)) % F_G;
+        sv[1] += F_G;
+    }
+
+    void checkIndex(int i) const {
+        if (i < 0 || i >= int(bundles.size()))
+            throw std::out_of_range("LigamentSet: bundle index " + std::to_string(i) +
+                                    " out of range [0, " + std::to_string(bundles.size()) + ")");
+    }
+
+    std::vector<LigamentBundle> bundles;
+    std::vector<WrapSphere> spheres;
+    std::vector<MobilizedBody> originMob, insertionMob, sphereMob;
+    SubsystemIndex subsys;
+    mutable CacheEntryIndex posCE, velCE;
+    mutable int firstMissingSlack = -1;
+};
+
+LigamentSet::LigamentSet(GeneralForceSubsystem& forces, const SimbodyMatterSubsystem& matter,
+                         std::vector<LigamentBundle> bundles, std::vector<WrapSphere> spheres)
+    : Force::Custom(forces, new Impl(matter, std::move(bundles), std::move(spheres))) {
+    updLigImpl().subsys = forces.getMySubsystemIndex();
+}
+
+const LigamentSet::Impl& LigamentSet::ligImpl() const {
+    return static_cast<const Impl&>(getImplementation());
+}
+LigamentSet::Impl& LigamentSet::updLigImpl() { return static_cast<Impl&>(updImplementation()); }
+
+int LigamentSet::getNumBundles() const { return int(ligImpl().bundles.size()); }
+const LigamentBundle& LigamentSet::getBundle(int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().bundles[i];
+}
+int LigamentSet::getNumWrapSpheres() const { return int(ligImpl().spheres.size()); }
+const WrapSphere& LigamentSet::getWrapSphere(int j) const {
+    if (j < 0 || j >= getNumWrapSpheres())
+        throw std::out_of_range("LigamentSet: wrap sphere index " + std::to_string(j) +
+                                " out of range");
+    return ligImpl().spheres[j];
+}
+int LigamentSet::findBundle(const std::string& name) const {
+    const auto& b = ligImpl().bundles;
+    for (int i = 0; i < int(b.size()); ++i)
+        if (b[i].name == name) return i;
+    return -1;
+}
+
+void LigamentSet::calibrateSlackLengths(const State& ref) {
+    const Impl& im = ligImpl();
+    std::vector<double> l0(im.bundles.size());
+    const PosCache& pc = im.ensurePos(ref);
+    for (std::size_t i = 0; i < l0.size(); ++i) {
+        try {
+            l0[i] = blankevoort::slackLengthFromReferenceStrain(pc.b[i].path.length,
+                                                                im.bundles[i].referenceStrain);
+        } catch (const std::invalid_argument& e) {
+            bad("bundle '" + im.bundles[i].name + "': cannot calibrate: " + e.what());
+        }
+    }
+    for (std::size_t i = 0; i < l0.size(); ++i) updLigImpl().bundles[i].slackLength_m = l0[i];
+    getForceSubsystem().invalidateSubsystemTopologyCache();
+}
+
+void LigamentSet::setSlackLength(int i, double l0) {
+    ligImpl().checkIndex(i);
+    if (!(std::isfinite(l0) && l0 > 0))
+        bad("bundle '" + ligImpl().bundles[i].name + "': slack length must be finite and > 0 m, got " +
+            std::to_string(l0));
+    updLigImpl().bundles[i].slackLength_m = l0;
+    getForceSubsystem().invalidateSubsystemTopologyCache();
+}
+
+double LigamentSet::getSlackLength(int i) const { return getBundle(i).slackLength_m; }
+
+bool LigamentSet::hasAllSlackLengths() const {
+    for (const auto& b : ligImpl().bundles)
+        if (std::isnan(b.slackLength_m)) return false;
+    return true;
+}
+
+double LigamentSet::getLength(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].path.length;
+}
+double LigamentSet::getStrain(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].strain;
+}
+double LigamentSet::getLengtheningSpeed(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensureVel(s).ldot[i];
+}
+double LigamentSet::getTension(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensureVel(s).tension[i];
+}
+bool LigamentSet::isWrapping(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].path.wrapped;
+}
+const SphereWrapPath& LigamentSet::getPath(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].path;
+}
+Vec3 LigamentSet::getOriginInGround(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].P;
+}
+Vec3 LigamentSet::getInsertionInGround(const State& s, int i) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().ensurePos(s).b[i].Q;
+}
+SpatialVec LigamentSet::getBodyForce(const State& s, int i, MobilizedBodyIndex body) const {
+    ligImpl().checkIndex(i);
+    return ligImpl().bodyForce(s, i, body);
+}
+double LigamentSet::getPotentialEnergy(const State& s) const {
+    return ligImpl().calcPotentialEnergy(s);
+}
+
+}  // namespace kneesim
