@@ -277,8 +277,9 @@ TEST(LigamentSet, BodyForcesEqualOpposite) {
         const SphereWrapPath& p = rig.lig.getPath(s, i);
         const Vec3 Q = rig.lig.getInsertionInGround(s, i), P = rig.lig.getOriginInGround(s, i);
         const Vec3 last = p.wrapped ? p.tangentQ : P;
-        if (i != 3)  // (bundle 3's sphere is on the tibia: net tibia force differs)
+        if (i != 3) {  // (bundle 3's sphere is on the tibia: net tibia force differs)
             EXPECT_NEAR((b[1] - f * (last - Q) / (last - Q).norm()).norm(), 0, 1e-10 * f) << i;
+        }
         EXPECT_EQ(rig.lig.getBodyForce(s, i, MobilizedBodyIndex(0)), SpatialVec(Vec3(0), Vec3(0)));
     }
 }

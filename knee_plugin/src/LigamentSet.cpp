@@ -16,9 +16,11 @@ struct BundlePos {
     double strain = NaN;
 };
 struct PosCache {
+    std::vector<Transform> X_GB;  // per distinct body touched by the set
     std::vector<BundlePos> b;
 };
 struct VelCache {
+    std::vector<SpatialVec> V_GB;  // per distinct body: [angular; origin linear] velocity
     std::vector<double> ldot, tension;
 };
 
@@ -44,6 +46,7 @@ public:
                 bad(id + "radius must be finite and > 0 m, got " + std::to_string(w.radius_m));
             if (!w.center_B.isFinite()) bad(id + "centre is not finite");
             sphereMob.push_back(matter.getMobilizedBody(w.body));
+            sphereSlot.push_back(slotOf(matter, w.body));
         }
         for (std::size_t i = 0; i < bundles.size(); ++i) {
             const LigamentBundle& L = bundles[i];
@@ -79,6 +82,8 @@ public:
                     std::to_string(L.slackLength_m));
             originMob.push_back(matter.getMobilizedBody(L.originBody));
             insertionMob.push_back(matter.getMobilizedBody(L.insertionBody));
+            originSlot.push_back(slotOf(matter, L.originBody));
+            insertionSlot.push_back(slotOf(matter, L.insertionBody));
         }
     }
 
@@ -89,7 +94,9 @@ public:
             if (std::isnan(bundles[i].slackLength_m)) { firstMissingSlack = i; break; }
         PosCache pc;
         pc.b.resize(bundles.size());
+        pc.X_GB.resize(bodies.size());
         VelCache vc;
+        vc.V_GB.resize(bodies.size());
         vc.ldot.assign(bundles.size(), 0.0);
         vc.tension.assign(bundles.size(), 0.0);
         posCE = s.allocateLazyCacheEntry(subsys, Stage::Position, new Value<PosCache>(pc));
@@ -109,10 +116,10 @@ public:
             if (!(f > 0)) continue;
             const BundlePos& bp = pc.b[i];
             const Vec3 FP = f * bp.path.dirAtP, FQ = f * bp.path.dirAtQ;
-            addAt(s, originMob[i], bp.P, FP, bodyForces);
-            addAt(s, insertionMob[i], bp.Q, FQ, bodyForces);
+            addAt(pc, originSlot[i], bp.P, FP, bodyForces);
+            addAt(pc, insertionSlot[i], bp.Q, FQ, bodyForces);
             if (bp.path.wrapped)  // arc pressure resultant, through the centre
-                addAt(s, sphereMob[bundles[i].wrapSphere], bp.C, -(FP + FQ), bodyForces);
+                addAt(pc, sphereSlot[bundles[i].wrapSphere], bp.C, -(FP + FQ), bodyForces);
         }
     }
 
@@ -133,14 +140,15 @@ public:
         if (s.isCacheValueRealized(subsys, posCE))
             return Value<PosCache>::downcast(s.getCacheEntry(subsys, posCE)).get();
         PosCache& pc = Value<PosCache>::updDowncast(s.updCacheEntry(subsys, posCE)).upd();
+        for (std::size_t j = 0; j < bodies.size(); ++j) pc.X_GB[j] = bodies[j].getBodyTransform(s);
         for (int i = 0; i < int(bundles.size()); ++i) {
             const LigamentBundle& L = bundles[i];
             BundlePos& bp = pc.b[i];
-            bp.P = originMob[i].findStationLocationInGround(s, L.origin_B);
-            bp.Q = insertionMob[i].findStationLocationInGround(s, L.insertion_B);
+            bp.P = pc.X_GB[originSlot[i]] * L.origin_B;
+            bp.Q = pc.X_GB[insertionSlot[i]] * L.insertion_B;
             if (L.wrapSphere >= 0) {
                 const WrapSphere& w = spheres[L.wrapSphere];
-                bp.C = sphereMob[L.wrapSphere].findStationLocationInGround(s, w.center_B);
+                bp.C = pc.X_GB[sphereSlot[L.wrapSphere]] * w.center_B;
                 bp.path = wrapOverSphere(bp.P, bp.Q, bp.C, w.radius_m);
             } else {
                 bp.path = straightPath(bp.P, bp.Q);
@@ -157,18 +165,23 @@ public:
             return Value<VelCache>::downcast(s.getCacheEntry(subsys, velCE)).get();
         const PosCache& pc = ensurePos(s);
         VelCache& vc = Value<VelCache>::updDowncast(s.updCacheEntry(subsys, velCE)).upd();
+        for (std::size_t j = 0; j < bodies.size(); ++j) vc.V_GB[j] = bodies[j].getBodyVelocity(s);
+        // velocity of the material point of body slot j now at p_G (Ground)
+        auto vel = [&](int j, const Vec3& p_G) {
+            const SpatialVec& V = vc.V_GB[j];
+            return V[1] + V[0] % (p_G - pc.X_GB[j].p());
+        };
         for (int i = 0; i < int(bundles.size()); ++i) {
             const LigamentBundle& L = bundles[i];
             const BundlePos& bp = pc.b[i];
             // dL/dt = dL/dP.vP + dL/dQ.vQ + dL/dC.vC with dL/dP = -dirAtP,
             // dL/dQ = -dirAtQ, dL/dC = dirAtP + dirAtQ (only if wrapped): the
             // path length depends only on the three points, so this is exact.
-            const Vec3 vP = originMob[i].findStationVelocityInGround(s, L.origin_B);
-            const Vec3 vQ = insertionMob[i].findStationVelocityInGround(s, L.insertion_B);
+            const Vec3 vP = vel(originSlot[i], bp.P);
+            const Vec3 vQ = vel(insertionSlot[i], bp.Q);
             double ldot = -(~bp.path.dirAtP * vP) - (~bp.path.dirAtQ * vQ);
             if (bp.path.wrapped) {
-                const Vec3 vC = sphereMob[L.wrapSphere].findStationVelocityInGround(
-                    s, spheres[L.wrapSphere].center_B);
+                const Vec3 vC = vel(sphereSlot[L.wrapSphere], bp.C);
                 ldot += ~(bp.path.dirAtP + bp.path.dirAtQ) * vC;
             }
             vc.ldot[i] = ldot;
@@ -198,11 +211,19 @@ public:
         return F;
     }
 
-    static void addAt(const State& s, const MobilizedBody& m, const Vec3& p_G, const Vec3& F_G,
-                      Vector_<SpatialVec>& bodyForces) {
-        SpatialVec& sv = bodyForces[m.getMobilizedBodyIndex()];
-        sv[0] += (p_G - m.getBodyOriginLocation(s)) % F_G;
+    void addAt(const PosCache& pc, int slot, const Vec3& p_G, const Vec3& F_G,
+               Vector_<SpatialVec>& bodyForces) const {
+        SpatialVec& sv = bodyForces[bodies[slot].getMobilizedBodyIndex()];
+        sv[0] += (p_G - pc.X_GB[slot].p()) % F_G;  // moment about the body origin
         sv[1] += F_G;
+    }
+
+    // Index of body b in `bodies`, adding it if new (construction only).
+    int slotOf(const SimbodyMatterSubsystem& matter, MobilizedBodyIndex b) {
+        for (std::size_t j = 0; j < bodies.size(); ++j)
+            if (bodies[j].getMobilizedBodyIndex() == b) return int(j);
+        bodies.push_back(matter.getMobilizedBody(b));
+        return int(bodies.size()) - 1;
     }
 
     void checkIndex(int i) const {
@@ -214,6 +235,8 @@ public:
     std::vector<LigamentBundle> bundles;
     std::vector<WrapSphere> spheres;
     std::vector<MobilizedBody> originMob, insertionMob, sphereMob;
+    std::vector<MobilizedBody> bodies;  // distinct bodies the set touches
+    std::vector<int> originSlot, insertionSlot, sphereSlot;  // indices into bodies
     SubsystemIndex subsys;
     mutable CacheEntryIndex posCE, velCE;
     mutable int firstMissingSlack = -1;

@@ -89,7 +89,9 @@ public:
     double getLengtheningSpeed(const SimTK::State&, int i) const;  ///< m/s
     double getTension(const SimTK::State&, int i) const;           ///< N, >= 0, incl. damping
     bool isWrapping(const SimTK::State&, int i) const;
-    /// Path geometry in Ground (tangent points for plotting; see SphereWrap.h).
+    /// Path geometry in Ground (tangent points for plotting; see SphereWrap.h and
+    /// pointOnPath()). The reference lives in the State's cache: copy it if the
+    /// State will change.
     const SphereWrapPath& getPath(const SimTK::State&, int i) const;
     /// Origin and insertion stations in Ground, m (Position stage).
     SimTK::Vec3 getOriginInGround(const SimTK::State&, int i) const;

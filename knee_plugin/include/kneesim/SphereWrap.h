@@ -33,7 +33,7 @@ struct SphereWrapPath {
     SimTK::Vec3 tangentQ{0};  ///< T2: last point before Q (tangent point, or P if straight)
     SimTK::Vec3 dirAtP{0};    ///< unit direction of the path leaving P (towards T1)
     SimTK::Vec3 dirAtQ{0};    ///< unit direction from Q towards T2 (the pull on Q)
-    SimTK::UnitVec3 planeNormal; ///< normal of the wrapping plane (meaningful if wrapped)
+    SimTK::UnitVec3 planeNormal{SimTK::ZAxis}; ///< wrapping-plane normal (Z axis if not wrapped)
 };
 
 /// Shortest P->Q path over the sphere (C, r). All points in one frame. r > 0.
