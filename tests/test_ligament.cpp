@@ -282,6 +282,15 @@ TEST(LigamentSet, BodyForcesEqualOpposite) {
         }
         EXPECT_EQ(rig.lig.getBodyForce(s, i, MobilizedBodyIndex(0)), SpatialVec(Vec3(0), Vec3(0)));
     }
+    // The forces the system actually applies are the sum of the readouts.
+    rig.sys.realize(s, Stage::Dynamics);
+    const Vector_<SpatialVec>& applied = rig.sys.getRigidBodyForces(s, Stage::Dynamics);
+    for (MobilizedBodyIndex body : {F, T}) {
+        SpatialVec sum(Vec3(0), Vec3(0));
+        for (int i = 0; i < 4; ++i) sum += rig.lig.getBodyForce(s, i, body);
+        EXPECT_NEAR((applied[body][0] - sum[0]).norm(), 0, 1e-12);
+        EXPECT_NEAR((applied[body][1] - sum[1]).norm(), 0, 1e-10);
+    }
 }
 
 // ldot = d/dt of the path length (central differences along qdot = u) and the
