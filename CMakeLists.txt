@@ -39,6 +39,7 @@ option(KNEESIM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 set(KNEESIM_INSTALL_MODELDIR "${CMAKE_INSTALL_DATADIR}/kneesim/models")
 
 add_subdirectory(knee_plugin)
+add_subdirectory(tools)
 add_subdirectory(scenarios)
 
 if(KNEESIM_BUILD_TESTS)
@@ -47,7 +48,6 @@ if(KNEESIM_BUILD_TESTS)
 endif()
 
 install(DIRECTORY models/ DESTINATION ${KNEESIM_INSTALL_MODELDIR})
-install(PROGRAMS tools/plot_sto.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/tools OPTIONAL)
 
 # CMake package: find_package(KneeSim) then link KneeSim::knee_plugin.
 install(EXPORT KneeSimTargets NAMESPACE KneeSim::

@@ -3,11 +3,13 @@ file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kneesim
 foreach(src ${SCENARIO_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE knee_plugin)
+  target_link_libraries(${name} PRIVATE knee_plugin analysis)
   if(TARGET CLI11::CLI11)
     target_link_libraries(${name} PRIVATE CLI11::CLI11)
   endif()
   target_compile_definitions(${name} PRIVATE
     KNEESIM_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_compile_definitions(${name} PRIVATE
+    KNEESIM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -52,13 +52,29 @@ void readJoints(const FieldTable& top, ModelSpec& spec) {
         j.name = raw.reqString("name");
         FieldTable t = raw.renamed("joints." + j.name);
         t.allowOnly({"name", "type", "parent", "child", "location_in_parent_m",
-                     "default_translation_m", "default_coordinate_m", "path_file", "note"});
+                     "default_translation_m", "default_coordinate_m", "path_file", "axis",
+                     "default_rotations_deg", "coordinate_names", "note"});
         j.type = t.reqString("type");
         j.parent = t.reqString("parent");
         j.child = t.reqString("child");
         j.sourceFile = t.file();
+        j.locationInParent_m = t.optVec3("location_in_parent_m").value_or(SimTK::Vec3(0));
+        j.coordinateNames = t.optStringList("coordinate_names");
+        auto expectNames = [&](size_t n) {
+            if (!j.coordinateNames.empty() && j.coordinateNames.size() != n)
+                t.fail("coordinate_names", "expected " + std::to_string(n) + " names for a " + j.type + " joint");
+        };
         if (j.type == "weld") {
-            j.locationInParent_m = t.optVec3("location_in_parent_m").value_or(SimTK::Vec3(0));
+            expectNames(0);
+        } else if (j.type == "bushing_312" || j.type == "gimbal_312") {
+            expectNames(j.type == "bushing_312" ? 6 : 3);
+            j.defaultRotations_deg = t.optVec3("default_rotations_deg").value_or(SimTK::Vec3(0));
+            if (j.type == "bushing_312")
+                j.defaultTranslation_m = t.optVec3("default_translation_m").value_or(SimTK::Vec3(0));
+        } else if (j.type == "pin") {
+            expectNames(1);
+            j.axis = t.reqVec3("axis");
+            if (j.axis.norm() < 1e-9) t.fail("axis", "expected a non-zero axis");
         } else if (j.type == "tibiofemoral_6dof") {
             j.defaultTranslation_m = t.reqVec3("default_translation_m");
         } else if (j.type == "patellofemoral_path") {
@@ -68,7 +84,8 @@ void readJoints(const FieldTable& top, ModelSpec& spec) {
                 t.fail("path_file", "file '" + j.pathFile + "' does not exist");
         } else {
             t.fail("type", "unknown joint type '" + j.type +
-                               "' (expected weld, tibiofemoral_6dof or patellofemoral_path)");
+                               "' (expected weld, bushing_312, gimbal_312, pin, tibiofemoral_6dof or "
+                               "patellofemoral_path)");
         }
         spec.joints.push_back(j);
     }

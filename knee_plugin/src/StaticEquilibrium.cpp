@@ -30,6 +30,7 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
     s.updU() = 0;
     const int n = int(freeQ.size());
     auto residualAt = [&](SimTK::State& st) {
+        if (opt.onConfigurationChange) opt.onConfigurationChange(st);
         SimTK::Vector f = calcGeneralizedAppliedForces(system, st);
         Eigen::VectorXd out(n);
         for (int i = 0; i < n; ++i) out[i] = f[int(freeQ[i])];

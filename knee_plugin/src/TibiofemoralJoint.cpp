@@ -1,17 +1,14 @@
 #include "kneesim/TibiofemoralJoint.h"
 
 namespace kneesim {
-namespace {
-// Frame whose x, y, z axes are the femur's z, x, y axes: the Bushing's
-// body-fixed X-Y-Z sequence then acts about femur z, x, y (3-1-2).
-const SimTK::Rotation& permutedAxes() {
+// Columns are the new frame's axes in the parent: x' = z, y' = x, z' = y.
+const SimTK::Rotation& rotationToZXYAxes() {
     static const SimTK::Rotation R(SimTK::Mat33(0, 1, 0,
                                                 0, 0, 1,
                                                 1, 0, 0),
                                    true);
     return R;
 }
-}  // namespace
 
 const char* const* TibiofemoralJoint::coordinateNames() {
     static const char* const names[6] = {"knee_flexion", "knee_adduction", "knee_internal_rotation",
@@ -22,8 +19,8 @@ const char* const* TibiofemoralJoint::coordinateNames() {
 SimTK::MobilizedBody::Bushing TibiofemoralJoint::create(SimTK::MobilizedBody& femur,
                                                         const SimTK::Body& tibiaBody,
                                                         const SimTK::Vec3& defaultTranslation_m) {
-    SimTK::Transform X_FP(permutedAxes(), SimTK::Vec3(0));  // femur -> Bushing inboard frame
-    SimTK::Transform X_TM(permutedAxes(), SimTK::Vec3(0));  // tibia -> Bushing outboard frame
+    SimTK::Transform X_FP(rotationToZXYAxes(), SimTK::Vec3(0));  // femur -> Bushing inboard frame
+    SimTK::Transform X_TM(rotationToZXYAxes(), SimTK::Vec3(0));  // tibia -> Bushing outboard frame
     SimTK::MobilizedBody::Bushing joint(femur, X_FP, tibiaBody, X_TM);
     SimTK::Vec6 q0(0);
     q0[TranslationX] = defaultTranslation_m[0];

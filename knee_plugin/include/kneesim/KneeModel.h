@@ -23,6 +23,7 @@ namespace kneesim {
 class LigamentSet;
 class CartilageContact;
 class ThelenMuscle;
+class BodyLoad;
 
 class KneeModel {
 public:
@@ -65,6 +66,21 @@ public:
     /// Put muscle fibers in static equilibrium at the state's configuration.
     void equilibrateMuscles(SimTK::State& s) const;
 
+    /// Add an external load on `loadedBody` with directions fixed in
+    /// `referenceBody` (zero until set in a State). Re-realizes topology, so call
+    /// it before making states. The model owns the handle.
+    const BodyLoad& addBodyLoad(const std::string& loadedBody, const std::string& referenceBody);
+
+    /// Prescribe one mobilizer coordinate as a function of time (takes ownership
+    /// of the function). Re-realizes topology: call before making states.
+    void addPrescribedCoordinate(const SimTK::MobilizedBody& body, int mobilizerQ, const SimTK::Function* qOfTime);
+
+    /// q indices of the coordinates that are free in a laxity test at a fixed
+    /// flexion: the five secondary tibiofemoral coordinates and the patella.
+    std::vector<SimTK::QIndex> secondaryKneeQs(const SimTK::State& s) const;
+    /// q index of the tibiofemoral extension coordinate (flexion = -q).
+    SimTK::QIndex extensionQ(const SimTK::State& s) const;
+
 private:
     ModelSpec spec_;
     SimTK::MultibodySystem system_;
@@ -77,6 +93,7 @@ private:
     std::unique_ptr<LigamentSet> ligaments_;
     std::unique_ptr<CartilageContact> contact_;
     std::vector<std::unique_ptr<ThelenMuscle>> muscles_;
+    std::vector<std::unique_ptr<BodyLoad>> loads_;
 };
 
 }  // namespace kneesim

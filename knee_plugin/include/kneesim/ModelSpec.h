@@ -33,11 +33,19 @@ struct BodySpec {
 ///    +y internal rotation (seed Chapter 3, "Generalized Coordinates").
 ///  - "patellofemoral_path": 1 dof, the child origin's y in the parent frame;
 ///    x translation and z rotation follow splines of it (seed Figure 10).
+///  - "bushing_312": 6 dof, translations then a body-fixed 3-1-2 rotation
+///    (pelvis to ground, Appendix B); "gimbal_312": the 3-1-2 rotations only
+///    (hip); "pin": 1 rotation about `axis` (ankle, subtalar, MTP).
+/// The joint frame sits at locationInParent_m in the parent and at the child's
+/// origin (Appendix B: joints at segment origins).
 struct JointSpec {
     std::string name;
     std::string type;
     std::string parent, child;
-    SimTK::Vec3 locationInParent_m{0};    ///< weld only: child origin in parent
+    SimTK::Vec3 locationInParent_m{0};    ///< joint frame origin in the parent
+    SimTK::Vec3 axis{0, 0, 1};            ///< pin: rotation axis in the parent frame
+    SimTK::Vec3 defaultRotations_deg{0};  ///< bushing/gimbal: about z, x, y
+    std::vector<std::string> coordinateNames;
     SimTK::Vec3 defaultTranslation_m{0};  ///< tibiofemoral: reference translation
     double defaultPathCoordinate_m = 0;   ///< patellofemoral: y at full extension
     std::string pathFile;                 ///< patellofemoral: CSV ty_m,tx_m,rz_rad

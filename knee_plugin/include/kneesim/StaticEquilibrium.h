@@ -9,6 +9,7 @@
 // settled at an equilibrium position").
 #include <simbody/Simbody.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct EquilibriumOptions {
     int maxIterations = 200;
     double maxStep = 0.002;         ///< max change of any free q per iteration (m or rad)
     double finiteDifferenceStep = 1e-7;
+    /// Called after every change of q, before forces are evaluated: e.g. to put
+    /// muscle fibers back in equilibrium with the new path lengths.
+    std::function<void(SimTK::State&)> onConfigurationChange;
 };
 
 struct EquilibriumResult {

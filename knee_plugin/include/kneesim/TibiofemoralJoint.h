@@ -18,6 +18,11 @@
 
 namespace kneesim {
 
+/// A frame whose x, y, z axes are its parent's z, x, y axes. Simbody's Bushing
+/// and Gimbal mobilizers rotate body-fixed X-Y-Z; inboard and outboard frames
+/// with these axes make them rotate body-fixed z-x-y (3-1-2).
+const SimTK::Rotation& rotationToZXYAxes();
+
 struct TibiofemoralCoordinates {
     double flexion_rad = 0;            ///< = -extension (positive when flexed)
     double adduction_rad = 0;

@@ -1,0 +1,18 @@
+# tools: analysis library (laxity protocols, helical axes, filters, moment arms)
+# and the Python plotting scripts.
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/src/*.cpp)
+file(GLOB ANALYSIS_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/include/kneesim/*.h)
+add_library(analysis SHARED ${ANALYSIS_SOURCES} ${ANALYSIS_HEADERS})
+add_library(KneeSim::analysis ALIAS analysis)
+set_target_properties(analysis PROPERTIES OUTPUT_NAME kneesim_analysis EXPORT_NAME analysis
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(analysis PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/analysis/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(analysis PUBLIC knee_plugin PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
+install(TARGETS analysis EXPORT KneeSimTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY analysis/include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(PROGRAMS plot_sto.py plot_laxity.py sto.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/tools)

@@ -1,0 +1,123 @@
+#pragma once
+// Laxity protocols of the seed's Chapter 3 ("Model Verification"), as a library
+// any knee model built from data can be put through:
+//  - passive flexion 0 -> max -> 0 deg, flexion prescribed in time, every other
+//    tibiofemoral coordinate and the patella free (a forward simulation, so
+//    hysteresis can show);
+//  - anterior/posterior force (+-100 N), internal/external torque (+-5 N m) and
+//    varus/valgus torque (+-10 N m) at fixed flexion angles: each starts from the
+//    zero-load equilibrium of the free coordinates (the "neutral" configuration)
+//    and is loaded in steps to the peak in both directions; each step is a
+//    quasi-static equilibrium. Load directions are fixed in the femur frame and
+//    follow the nominal flexion only (Figures 17, 19, 22):
+//      AP force:  F = P (cos th, -sin th, 0)    (+ anterior)
+//      IE torque: T = P (sin th,  cos th, 0)    (+ internal)
+//      VV torque: T = P (cos th, -sin th, 0)    (+ varus = adduction)
+//    th = flexion angle.
+//  - ligament function (Figure 23): in each loaded state, each bundle's force
+//    (AP) or moment about the tibia origin (IE, VV) on the tibia along the loaded
+//    direction; the bundle resisting most at the peak is the primary restraint.
+// Conditions (cadaver-like, seed Chapter 3): gravity off, ITB removed, muscles at
+// their activation floor (the vastii act passively), femur fixed.
+#include "kneesim/ModelSpec.h"
+#include "kneesim/StaticEquilibrium.h"
+#include "kneesim/StoTable.h"
+#include "kneesim/TibiofemoralJoint.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kneesim {
+
+class KneeModel;
+class BodyLoad;
+
+enum class LaxityTest { Passive, AnteriorPosterior, InternalExternal, VarusValgus };
+
+/// "passive", "ap", "ie", "vv".
+const char* laxityTestName(LaxityTest t);
+/// Inverse of laxityTestName; InputError naming `origin` for anything else.
+LaxityTest parseLaxityTest(const std::string& name, const std::string& origin);
+/// The seed's flexion angles for a test (deg).
+std::vector<double> seedAngles_deg(LaxityTest t);
+
+struct LaxityOptions {
+    int loadSteps = 10;                        ///< steps from zero to each peak
+    double apPeakForce_N = 100;
+    double iePeakTorque_Nm = 5;
+    double vvPeakTorque_Nm = 10;
+    /// AP force application point on the tibia (tibia frame) before the offset.
+    SimTK::Vec3 apApplicationPoint_T{0.0, -0.02, 0.0};
+    /// Medial (-) / lateral (+) offset of that point (m), the seed's Figure 19 knob.
+    double apApplicationOffsetML_m = 0.0;
+    double passiveMaxFlexion_deg = 70;
+    double passiveHalfCycle_s = 2.0;           ///< 0 -> max takes this long, and back
+    double passiveReportInterval_s = 0.02;
+    double integratorAccuracy = 1e-5;
+    EquilibriumOptions equilibrium;
+};
+
+/// One quasi-static loaded state.
+struct LoadStep {
+    double load = 0;                 ///< N or N m, signed (+ anterior/internal/varus)
+    bool converged = false;
+    double residual = 0;             ///< max |generalized force| left (N or N m)
+    double displacement = 0;         ///< primary: mm (AP, at the application point) or deg
+    double coupledRotation_deg = 0;  ///< AP: internal rotation change; IE: adduction change; VV: internal rotation change
+    TibiofemoralCoordinates coordinates;
+    double patellaTy_m = 0;
+    std::vector<double> bundleComponent;  ///< per bundle, along the loaded direction (N or N m)
+    double contactComponent = 0;     ///< the cartilage contact's share, same units
+};
+
+struct LoadCurve {
+    LaxityTest test = LaxityTest::AnteriorPosterior;
+    double flexion_deg = 0;
+    bool ok = false;
+    std::string failure;             ///< why it stopped, if it did
+    TibiofemoralCoordinates neutral;
+    std::vector<LoadStep> steps;     ///< ascending load, -peak .. 0 .. +peak
+
+    /// Primary restraint at the peak in one direction (+1 or -1): the bundle
+    /// whose component opposes the load most; empty if none resists.
+    std::string primaryRestraint(int direction, const std::vector<std::string>& bundles) const;
+    /// Displacement at the peak in a direction (NaN if not reached).
+    double peakDisplacement(int direction) const;
+};
+
+struct PassiveFlexionResult {
+    bool ok = false;
+    std::string failure;
+    StoTable table{"passive_flexion", {}};
+    double maxStrain = 0;
+    std::string maxStrainBundle;
+    double maxStrainFlexion_deg = 0;
+    std::string aclPointBundle;      ///< whose tibial attachment was tracked
+};
+
+/// Apply the seed's cadaver-like conditions to a model description.
+ModelSpec prepareLaxitySpec(ModelSpec spec);
+
+/// A knee model set up for the laxity protocols (built from a prepared spec).
+class LaxityRig {
+public:
+    explicit LaxityRig(const ModelSpec& preparedSpec);
+    ~LaxityRig();
+
+    const KneeModel& model() const { return *model_; }
+    std::vector<std::string> bundleNames() const;
+
+    LoadCurve runLoadTest(LaxityTest test, double flexion_deg, const LaxityOptions& options) const;
+    PassiveFlexionResult runPassiveFlexion(const LaxityOptions& options) const;
+
+    /// Zero-load equilibrium of the free coordinates at a flexion angle.
+    EquilibriumResult solveNeutral(SimTK::State& s, double flexion_deg, const LaxityOptions& options) const;
+
+private:
+    ModelSpec spec_;
+    std::unique_ptr<KneeModel> model_;
+    const BodyLoad* load_ = nullptr;
+};
+
+}  // namespace kneesim

@@ -1,0 +1,305 @@
+#include "kneesim/LaxityProtocol.h"
+
+#include "kneesim/BodyLoad.h"
+#include "kneesim/CartilageContact.h"
+#include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+#include "kneesim/LigamentSet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kneesim {
+namespace {
+
+constexpr double kDeg = 180.0 / SimTK::Pi;
+
+/// theta(t) rising smoothly 0 -> max over T and back to 0 over the next T (a
+/// raised cosine: zero speed at both ends and at the top), as extension = -theta.
+class ExtensionProfile : public SimTK::Function {
+public:
+    ExtensionProfile(double maxFlexion_rad, double halfCycle_s) : a_(maxFlexion_rad / 2), w_(SimTK::Pi / halfCycle_s), end_(2 * halfCycle_s) {}
+    SimTK::Real calcValue(const SimTK::Vector& x) const override {
+        double t = std::clamp(x[0], 0.0, end_);
+        return -a_ * (1 - std::cos(w_ * t));
+    }
+    SimTK::Real calcDerivative(const SimTK::Array_<int>& d, const SimTK::Vector& x) const override {
+        double t = x[0];
+        if (t < 0 || t > end_) return 0;
+        switch (d.size()) {
+            case 1: return -a_ * w_ * std::sin(w_ * t);
+            case 2: return -a_ * w_ * w_ * std::cos(w_ * t);
+            default: return 0;
+        }
+    }
+    int getArgumentSize() const override { return 1; }
+    int getMaxDerivativeOrder() const override { return 2; }
+
+private:
+    double a_, w_, end_;
+};
+
+struct LoadAxes {
+    SimTK::Vec3 direction;  // unit, femur frame
+    bool isTorque;
+};
+
+LoadAxes axesFor(LaxityTest t, double th) {
+    switch (t) {
+        case LaxityTest::AnteriorPosterior: return {SimTK::Vec3(std::cos(th), -std::sin(th), 0), false};
+        case LaxityTest::InternalExternal: return {SimTK::Vec3(std::sin(th), std::cos(th), 0), true};
+        case LaxityTest::VarusValgus: return {SimTK::Vec3(std::cos(th), -std::sin(th), 0), true};
+        default: return {SimTK::Vec3(0), false};
+    }
+}
+
+double peakFor(LaxityTest t, const LaxityOptions& o) {
+    switch (t) {
+        case LaxityTest::AnteriorPosterior: return o.apPeakForce_N;
+        case LaxityTest::InternalExternal: return o.iePeakTorque_Nm;
+        case LaxityTest::VarusValgus: return o.vvPeakTorque_Nm;
+        default: return 0;
+    }
+}
+
+}  // namespace
+
+const char* laxityTestName(LaxityTest t) {
+    switch (t) {
+        case LaxityTest::Passive: return "passive";
+        case LaxityTest::AnteriorPosterior: return "ap";
+        case LaxityTest::InternalExternal: return "ie";
+        case LaxityTest::VarusValgus: return "vv";
+    }
+    return "?";
+}
+
+LaxityTest parseLaxityTest(const std::string& name, const std::string& origin) {
+    for (LaxityTest t : {LaxityTest::Passive, LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal,
+                         LaxityTest::VarusValgus})
+        if (name == laxityTestName(t)) return t;
+    throw InputError(origin, name, "unknown laxity test '" + name + "' (expected passive, ap, ie or vv)");
+}
+
+std::vector<double> seedAngles_deg(LaxityTest t) {
+    switch (t) {
+        case LaxityTest::AnteriorPosterior: return {0, 15, 30, 45, 60, 75};
+        case LaxityTest::InternalExternal: return {0, 15, 20, 30, 40, 45, 60};
+        case LaxityTest::VarusValgus: return {0, 15, 20, 30, 40, 45, 60, 75};
+        default: return {};
+    }
+}
+
+std::string LoadCurve::primaryRestraint(int direction, const std::vector<std::string>& bundles) const {
+    if (steps.empty()) return "";
+    const LoadStep& s = direction > 0 ? steps.back() : steps.front();
+    if (s.load * direction <= 0) return "";
+    double best = 0;
+    std::string who;
+    for (size_t i = 0; i < s.bundleComponent.size(); ++i) {
+        double resisting = -s.bundleComponent[i] * direction;
+        if (resisting > best) { best = resisting; who = bundles[i]; }
+    }
+    return who;
+}
+
+double LoadCurve::peakDisplacement(int direction) const {
+    if (steps.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const LoadStep& s = direction > 0 ? steps.back() : steps.front();
+    return s.load * direction > 0 ? s.displacement : std::numeric_limits<double>::quiet_NaN();
+}
+
+ModelSpec prepareLaxitySpec(ModelSpec spec) {
+    spec.gravity_m_per_s2 = SimTK::Vec3(0);
+    spec.ligaments.erase(std::remove_if(spec.ligaments.begin(), spec.ligaments.end(),
+                                        [](const LigamentSpec& l) { return l.name == "ITB"; }),
+                         spec.ligaments.end());
+    for (auto& m : spec.muscles) m.defaultActivation = m.minimumActivation;
+    return spec;
+}
+
+LaxityRig::LaxityRig(const ModelSpec& spec) : spec_(spec), model_(std::make_unique<KneeModel>(spec)) {
+    if (!model_->hasTibiofemoralJoint())
+        throw InputError(spec.sourceFile, "joints", "the laxity protocols need a tibiofemoral_6dof joint");
+    load_ = &model_->addBodyLoad("tibia", "femur");
+}
+
+LaxityRig::~LaxityRig() = default;
+
+std::vector<std::string> LaxityRig::bundleNames() const {
+    std::vector<std::string> n;
+    if (const LigamentSet* l = model_->ligaments())
+        for (int i = 0; i < l->getNumBundles(); ++i) n.push_back(l->getBundle(i).name);
+    return n;
+}
+
+EquilibriumResult LaxityRig::solveNeutral(SimTK::State& s, double flexion_deg, const LaxityOptions& o) const {
+    s.updQ()[model_->extensionQ(s)] = -flexion_deg / kDeg;
+    EquilibriumOptions eo = o.equilibrium;
+    const KneeModel& m = *model_;
+    eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    return solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
+}
+
+LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const LaxityOptions& o) const {
+    const KneeModel& m = *model_;
+    const double th = flexion_deg / kDeg;
+    const LoadAxes axes = axesFor(test, th);
+    const double peak = peakFor(test, o);
+    const SimTK::Vec3 point_T = o.apApplicationPoint_T + SimTK::Vec3(0, 0, o.apApplicationOffsetML_m);
+    const SimTK::MobilizedBody& tibia = m.body("tibia");
+    const SimTK::MobilizedBodyIndex tibiaIx = tibia.getMobilizedBodyIndex();
+
+    LoadCurve curve;
+    curve.test = test;
+    curve.flexion_deg = flexion_deg;
+
+    SimTK::State s = m.initialState();
+    load_->setLoad(s, SimTK::Vec3(0), point_T, SimTK::Vec3(0));
+    EquilibriumResult r0 = solveNeutral(s, flexion_deg, o);
+    if (!r0.converged) {
+        curve.failure = "no zero-load equilibrium at " + std::to_string(flexion_deg) + " deg: " + r0.message;
+        return curve;
+    }
+    curve.neutral = TibiofemoralJoint::getCoordinates(s, m.tibiofemoral());
+    m.system().realize(s, SimTK::Stage::Position);
+    const double neutralPoint = ~axes.direction * tibia.findStationLocationInGround(s, point_T);
+
+    EquilibriumOptions eo = o.equilibrium;
+    eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    const std::vector<SimTK::QIndex> freeQ = m.secondaryKneeQs(s);
+
+    auto record = [&](const SimTK::State& st, double load, const EquilibriumResult& r) {
+        m.system().realize(st, SimTK::Stage::Dynamics);
+        LoadStep step;
+        step.load = load;
+        step.converged = r.converged;
+        step.residual = r.residual;
+        step.coordinates = TibiofemoralJoint::getCoordinates(st, m.tibiofemoral());
+        step.patellaTy_m = m.hasPatellofemoralJoint() ? m.patellaTy(st) : 0;
+        const TibiofemoralCoordinates& c = step.coordinates;
+        const TibiofemoralCoordinates& n = curve.neutral;
+        switch (test) {
+            case LaxityTest::AnteriorPosterior:
+                step.displacement = 1000 * (~axes.direction * tibia.findStationLocationInGround(st, point_T) - neutralPoint);
+                step.coupledRotation_deg = (c.internalRotation_rad - n.internalRotation_rad) * kDeg;
+                break;
+            case LaxityTest::InternalExternal:
+                step.displacement = (c.internalRotation_rad - n.internalRotation_rad) * kDeg;
+                step.coupledRotation_deg = (c.adduction_rad - n.adduction_rad) * kDeg;
+                break;
+            default:
+                step.displacement = (c.adduction_rad - n.adduction_rad) * kDeg;
+                step.coupledRotation_deg = (c.internalRotation_rad - n.internalRotation_rad) * kDeg;
+        }
+        auto component = [&](const SimTK::SpatialVec& F) {
+            return axes.isTorque ? ~axes.direction * F[0] : ~axes.direction * F[1];
+        };
+        if (const LigamentSet* l = m.ligaments())
+            for (int i = 0; i < l->getNumBundles(); ++i)
+                step.bundleComponent.push_back(component(l->getBodyForce(st, i, tibiaIx)));
+        if (const CartilageContact* c2 = m.contact())
+            for (int p = 0; p < c2->getNumPlanes(); ++p) step.contactComponent += component(c2->getForceOnPlaneBody(st, p));
+        curve.steps.push_back(step);
+    };
+
+    record(s, 0.0, r0);
+    for (int dir : {-1, +1}) {
+        SimTK::State sd = s;
+        for (int k = 1; k <= o.loadSteps; ++k) {
+            double load = dir * peak * k / o.loadSteps;
+            SimTK::Vec3 v = load * axes.direction;
+            load_->setLoad(sd, axes.isTorque ? SimTK::Vec3(0) : v, point_T, axes.isTorque ? v : SimTK::Vec3(0));
+            EquilibriumResult r = solveStaticEquilibrium(m.system(), sd, freeQ, eo);
+            if (!r.converged) {
+                curve.failure += std::string(curve.failure.empty() ? "" : "; ") + "no equilibrium at load " +
+                                 std::to_string(load) + " (" + r.message + ")";
+                break;
+            }
+            record(sd, load, r);
+        }
+    }
+    std::sort(curve.steps.begin(), curve.steps.end(), [](const LoadStep& a, const LoadStep& b) { return a.load < b.load; });
+    curve.ok = curve.failure.empty();
+    return curve;
+}
+
+PassiveFlexionResult LaxityRig::runPassiveFlexion(const LaxityOptions& o) const {
+    PassiveFlexionResult res;
+    KneeModel m(spec_);
+    m.addPrescribedCoordinate(m.tibiofemoral(), TibiofemoralJoint::Extension,
+                              new ExtensionProfile(o.passiveMaxFlexion_deg / kDeg, o.passiveHalfCycle_s));
+    const LigamentSet* ligs = m.ligaments();
+    const int nb = ligs ? ligs->getNumBundles() : 0;
+
+    // The tracked ACL point: the most posterior tibial ACL attachment.
+    int acl = -1;
+    for (int i = 0; i < nb; ++i) {
+        const std::string& n = ligs->getBundle(i).name;
+        if (n.find("ACL") == std::string::npos) continue;
+        if (acl < 0 || ligs->getBundle(i).insertion_B[0] < ligs->getBundle(acl).insertion_B[0]) acl = i;
+    }
+    res.aclPointBundle = acl >= 0 ? ligs->getBundle(acl).name : "";
+
+    std::vector<std::string> labels = {"knee_flexion_deg", "knee_adduction_deg", "knee_internal_rotation_deg",
+                                       "knee_tx_mm", "knee_ty_mm", "knee_tz_mm", "patella_ty_mm",
+                                       "acl_tibial_point_dx_mm", "acl_tibial_point_dy_mm", "acl_tibial_point_dz_mm"};
+    for (int i = 0; i < nb; ++i) labels.push_back(ligs->getBundle(i).name + "_strain");
+    res.table = StoTable("passive_flexion", labels);
+
+    SimTK::State s = m.initialState();
+    s.setTime(0);
+    EquilibriumOptions eo = o.equilibrium;
+    eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    s.updQ()[m.extensionQ(s)] = 0;
+    EquilibriumResult r0 = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
+    if (!r0.converged) {
+        res.failure = "no equilibrium at full extension: " + r0.message;
+        return res;
+    }
+    m.system().realize(s, SimTK::Stage::Position);
+    const SimTK::MobilizedBody& tibia = m.body("tibia");
+    SimTK::Vec3 acl0(0);
+    if (acl >= 0) acl0 = tibia.findStationLocationInGround(s, ligs->getBundle(acl).insertion_B);
+
+    auto record = [&](const SimTK::State& st) {
+        m.system().realize(st, SimTK::Stage::Velocity);
+        TibiofemoralCoordinates c = TibiofemoralJoint::getCoordinates(st, m.tibiofemoral());
+        SimTK::Vec3 d(0);
+        if (acl >= 0) d = 1000 * (tibia.findStationLocationInGround(st, ligs->getBundle(acl).insertion_B) - acl0);
+        std::vector<double> row = {c.flexion_rad * kDeg, c.adduction_rad * kDeg, c.internalRotation_rad * kDeg,
+                                   1000 * c.translation_m[0], 1000 * c.translation_m[1], 1000 * c.translation_m[2],
+                                   m.hasPatellofemoralJoint() ? 1000 * m.patellaTy(st) : 0.0, d[0], d[1], d[2]};
+        for (int i = 0; i < nb; ++i) {
+            double e = ligs->getStrain(st, i);
+            row.push_back(e);
+            if (e > res.maxStrain) {
+                res.maxStrain = e;
+                res.maxStrainBundle = ligs->getBundle(i).name;
+                res.maxStrainFlexion_deg = c.flexion_rad * kDeg;
+            }
+        }
+        res.table.appendRow(st.getTime(), row);
+    };
+
+    SimTK::RungeKuttaMersonIntegrator integ(m.system());
+    integ.setAccuracy(o.integratorAccuracy);
+    integ.setConstraintTolerance(1e-8);
+    SimTK::TimeStepper ts(m.system(), integ);
+    ts.initialize(s);
+    record(integ.getState());
+    const double end = 2 * o.passiveHalfCycle_s;
+    try {
+        for (double t = o.passiveReportInterval_s; t <= end + 1e-9; t += o.passiveReportInterval_s) {
+            ts.stepTo(t);
+            record(integ.getState());
+        }
+        res.ok = true;
+    } catch (const std::exception& e) {
+        res.failure = "integration failed at t = " + std::to_string(integ.getTime()) + " s: " + e.what();
+    }
+    return res;
+}
+
+}  // namespace kneesim
