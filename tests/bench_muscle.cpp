@@ -24,7 +24,7 @@ struct BenchRig {
         std::vector<WrapEllipsoid> e;
         std::vector<PathWrap> w;
         if (ellipsoid) {
-            e.push_back({"gas", GroundIndex, transformFromXYZBodyRotation(Vec3(3.38, -5, 1.33), Vec3(0)),
+            e.push_back({"gas", GroundIndex, transformFromXYZBodyRotation(Vec3(3.38, -5, 1.33), Vec3(0.03, 0, 0)),
                          Vec3(0.03, 0.025, 0.15)});
             w.push_back({PathWrap::Ellipsoid, 0});
         } else {
@@ -49,8 +49,18 @@ struct BenchRig {
     }
 };
 
+int activeWraps(BenchRig& rig) {
+    rig.sys.realize(rig.s, Stage::Position);
+    PathGeometry g;
+    rig.muscle.getPath().calcGeometry(rig.matter, rig.s, g, false);
+    int n = 0;
+    for (const auto& sg : g.segment) n += sg.wrap >= 0;
+    return n;
+}
+
 void realizeAll(benchmark::State& st, bool ellipsoid) {
     BenchRig rig(ellipsoid);
+    st.counters["activeWraps"] = activeWraps(rig);
     double q = 0.2;
     for (auto _ : st) {
         q = (q > 0.3) ? 0.2 : q + 1e-4;
@@ -68,7 +78,7 @@ BENCHMARK(BM_ThelenMuscle_Ellipsoid_RealizeAcceleration);
 
 static void pathLength(benchmark::State& st, bool ellipsoid) {
     BenchRig rig(ellipsoid);
-    rig.sys.realize(rig.s, Stage::Position);
+    st.counters["activeWraps"] = activeWraps(rig);
     const MusclePath& path = rig.muscle.getPath();
     PathGeometry g;
     path.calcGeometry(rig.matter, rig.s, g, false);

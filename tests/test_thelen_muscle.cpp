@@ -45,6 +45,12 @@ struct FixedRig {
     }
 };
 
+// Integrator::stepTo() returns early at the start of the continuous interval:
+// loop until the target time is reached.
+void integrateTo(Integrator& integ, double T) {
+    while (integ.getTime() < T) integ.stepTo(T);
+}
+
 // Crossing time of level by linear interpolation in (t, y) samples.
 double crossing(const std::vector<double>& t, const std::vector<double>& y, double level, bool rising) {
     for (size_t i = 1; i < y.size(); ++i)
@@ -82,7 +88,7 @@ void simbodyActivation(FixedRig& rig, double a0, double u, double T, std::vector
     y = {a0};
     const double dt = 1e-4;
     for (int i = 1; i * dt <= T + 1e-12; ++i) {
-        integ.stepTo(i * dt);
+        integrateTo(integ, i * dt);
         t.push_back(integ.getTime());
         y.push_back(rig.muscle.getActivation(integ.getState()));
     }
@@ -176,7 +182,8 @@ TEST(ThelenMuscle, EquilibriumAtRestAndStaysThere) {
             RungeKuttaMersonIntegrator integ(rig.sys);
             integ.setAccuracy(1e-8);
             integ.initialize(s);
-            integ.stepTo(0.3);
+            integrateTo(integ, 0.3);
+            ASSERT_DOUBLE_EQ(integ.getTime(), 0.3);
             EXPECT_NEAR(rig.muscle.getFiberLength(integ.getState()), lm0, 1e-9 * lm0) << p.name;
             rig.sys.realize(integ.getState(), Stage::Acceleration);
             EXPECT_NEAR(rig.muscle.getFiberVelocity(integ.getState()), 0, 1e-6);
@@ -236,4 +243,28 @@ TEST(ThelenMuscle, ExcitationIsAnInputAndForcesActAlongThePath) {
     EXPECT_NEAR(m.getActivationDerivative(s), 0.5 / (0.015 * (0.5 + 1.5 * 0.5)), 1e-9);
     EXPECT_NEAR(s.getZDot()[0], m.getActivationDerivative(s), 1e-12);
     EXPECT_DOUBLE_EQ(m.getExcitation(s), 1.0);
+}
+
+TEST(ThelenMuscle, PerturbedFiberReturnsToEquilibrium) {
+    ThelenMuscleParams p = vastus("vasmed", 9.68, 29.61, 1443.7, 11.2);
+    const double L = p.tendonSlackLength_m + p.optimalFiberLength_m * std::cos(p.pennationAtOptimal_rad) + 0.004;
+    FixedRig rig(p, L);
+    State s = rig.s;
+    rig.muscle.setActivation(s, 0.3);
+    rig.muscle.setExcitation(s, 0.3);
+    rig.muscle.equilibrate(s);
+    const double lmEq = rig.muscle.getFiberLength(s);
+    for (double d : {+0.003, -0.003}) {
+        State s1 = s;
+        rig.muscle.setFiberLength(s1, lmEq + d);
+        rig.sys.realize(s1, Stage::Acceleration);
+        // longer fiber -> shorter tendon -> less force -> fiber shortens (and vice versa)
+        EXPECT_LT(rig.muscle.getFiberVelocity(s1) * d, 0) << d;
+        RungeKuttaMersonIntegrator integ(rig.sys);
+        integ.setAccuracy(1e-8);
+        integ.initialize(s1);
+        integrateTo(integ, 0.5);
+        ASSERT_DOUBLE_EQ(integ.getTime(), 0.5);
+        EXPECT_NEAR(rig.muscle.getFiberLength(integ.getState()), lmEq, 1e-6 * lmEq) << d;
+    }
 }
