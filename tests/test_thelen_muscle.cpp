@@ -268,3 +268,34 @@ TEST(ThelenMuscle, PerturbedFiberReturnsToEquilibrium) {
         EXPECT_NEAR(rig.muscle.getFiberLength(integ.getState()), lmEq, 1e-6 * lmEq) << d;
     }
 }
+
+TEST(ThelenMuscle, ActivatedMusclePullsJointAndShortens) {
+    MultibodySystem sys;
+    SimbodyMatterSubsystem matter(sys);
+    GeneralForceSubsystem forces(sys);
+    MobilizedBody::Pin pin(matter.Ground(), Transform(),
+                           Body::Rigid(MassProperties(2, Vec3(0, -0.2, 0), UnitInertia(0.1))), Transform());
+    WrapCylinder cyl{"knee", GroundIndex, Transform(), 0.025, +1};
+    MusclePath path({{GroundIndex, Vec3(0.01, 0.3, 0)}, {pin.getMobilizedBodyIndex(), Vec3(0.03, -0.3, 0.01)}},
+                    {cyl}, {}, {{PathWrap::Cylinder, 0}});
+    ThelenMuscleParams p = vastus("vaslat", 9.94, 18.38, 2255.4, 13.0);
+    p.tendonSlackLength_m = 0.6 - p.optimalFiberLength_m;
+    ThelenMuscle m(forces, matter, p, path);
+    Force::MobilityLinearDamper(forces, pin, MobilizerUIndex(0), 50.0);
+    State s = sys.realizeTopology();
+    pin.setQ(s, 0.3);
+    m.setActivation(s, 0.05);
+    m.setExcitation(s, 1.0);
+    m.equilibrate(s);
+    sys.realize(s, Stage::Position);
+    const double L0 = m.getPathLength(s);
+    RungeKuttaMersonIntegrator integ(sys);
+    integ.setAccuracy(1e-6);
+    integ.initialize(s);
+    integrateTo(integ, 0.3);
+    const State& e = integ.getState();
+    sys.realize(e, Stage::Acceleration);
+    EXPECT_GT(m.getActivation(e), 0.95);
+    EXPECT_LT(m.getPathLength(e), L0);  // the joint moved to shorten the muscle
+    EXPECT_TRUE(std::isfinite(m.getTendonForce(e)) && m.getTendonForce(e) > 0);
+}
