@@ -1,0 +1,383 @@
+#!/usr/bin/python3
+"""Generate kneesim's default femoral cartilage surface (right knee).
+
+Writes, deterministically:
+  models/knee/femur_cartilage.stl        binary STL, metres, femur frame
+  models/knee/femur_cartilage_dims.json  measured dimensions of that mesh
+  models/knee/plateaus.toml              the two tibial plateau planes
+
+Design (see models/knee/FEMUR_MESH.md): the articular surface is an open sheet
+S(phi, z). For every medio-lateral station z a convex sagittal profile is
+integrated from its radius of curvature R(phi) as a function of the outward
+normal angle phi (phi = 0 anterior, -90 deg distal, -180 deg posterior): a
+"J-curve" with a large distal (extension-facet) radius and a smaller posterior
+(flexion-facet) radius. Coronal convexity of the condyles and the trochlear
+groove are offsets along the profile normal. The sheet is one structured grid
+(rows = phi, columns = z); the intercondylar notch is the block of cells
+between the two notch edges for phi below PHI_NOTCH, left out.
+
+Usage: generate_femur_cartilage.py [--out-dir DIR]   (default: <repo>/models/knee)
+"""
+import argparse
+import json
+import math
+import os
+import struct
+
+import numpy as np
+
+# ---------------------------------------------------------------- frames ---
+# Local design frame L: femur-frame axes, origin at the knee centre
+# O_L = (0, -0.381, -0.001) m in the femur frame: 23 mm above the distal
+# condyles, in the tibia-origin sagittal plane (tibia origin at z = -0.001).
+O_L = np.array([0.0, -0.381, -0.001])
+TIBIA_ORIGIN_F = np.array([0.0, -0.404, -0.001])
+
+# --------------------------------------------------------- medio-lateral ---
+# Figure 6 interpretation: medial condyle width 29 mm (item 3), notch 18 mm
+# (item 5), lateral condyle width 32 mm (item 2) -> bicondylar cartilage
+# width 79 mm (item 7 gives 80 mm for the bone).
+Z_MED_OUT = -0.0385   # medial cartilage margin (L frame)
+Z_MED_IN = -0.0095    # medial notch edge
+Z_LAT_IN = 0.0085     # lateral notch edge
+Z_LAT_OUT = 0.0405    # lateral cartilage margin
+Z_GROOVE = 0.0010     # trochlear groove (sulcus) line, slightly lateral
+NC_MED, NC_NOTCH, NC_LAT = 15, 8, 16          # grid columns per band
+
+# ------------------------------------------------------------- sagittal ---
+PHI_TOP = 25.0          # deg, proximal end of the trochlea (normal angle)
+PHI_NOTCH = -55.0       # deg, anterior end (roof) of the intercondylar notch
+N_TROCH_ROWS = 30       # cells between PHI_TOP and PHI_NOTCH
+N_COND_ROWS = 62        # cells from PHI_NOTCH to the posterior ends
+DPHI = (PHI_TOP - PHI_NOTCH) / N_TROCH_ROWS
+PHI_END = PHI_NOTCH - N_COND_ROWS * DPHI   # ~ -220.6 deg, posterior condyle tops
+
+# Radius of curvature of the sagittal profile vs normal angle (m).
+R_KNOTS = np.array([25.0, 0.0, -45.0, -90.0, -135.0, -180.0, -225.0])
+R_MED = np.array([0.034, 0.026, 0.033, 0.036, 0.026, 0.020, 0.019])
+R_LAT = np.array([0.040, 0.030, 0.040, 0.030, 0.024, 0.020, 0.019])
+# Distal-most point (phi = -90) of each side's base profile, L frame.
+XD_MED, XD_LAT = 0.0050, 0.0020
+# Condyle coronal convexity: lowest line and coronal radius.
+ZC_MED, ZC_LAT = -0.0220, 0.0225
+RCOR_MED, RCOR_LAT = 0.030, 0.028
+# Trochlea: facet heights above the groove (m) and widths, edge roll-off.
+D_MED, W_MED = 0.0035, 0.010
+D_LAT, W_LAT = 0.0075, 0.012
+EDGE_START_MED, EDGE_START_LAT = -0.020, 0.022
+EDGE_DROP_MED, EDGE_DROP_LAT = 0.004, 0.004
+
+# ------------------------------------------------------ tibial plateaus ---
+# Tibia frame at full extension = femur axes, origin TIBIA_ORIGIN_F.
+LAT_POST_SLOPE, LAT_SIDE_SLOPE = 7.0, 2.0    # deg: falls posteriorly / laterally
+MED_POST_SLOPE, MED_SIDE_SLOPE = 2.0, 2.0    # deg: falls posteriorly / medially
+PLATEAU_HALF_AP = 0.024
+PLATEAU_HALF_ML = 0.016
+
+
+def smoothstep(t):
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def pchip(xk, yk, x):
+    """Shape-preserving piecewise cubic (Fritsch-Carlson); xk increasing."""
+    xk = np.asarray(xk, float)
+    yk = np.asarray(yk, float)
+    h = np.diff(xk)
+    d = np.diff(yk) / h
+    m = np.zeros_like(yk)
+    for k in range(1, len(xk) - 1):
+        if d[k - 1] * d[k] > 0:
+            w1, w2 = 2 * h[k] + h[k - 1], h[k] + 2 * h[k - 1]
+            m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k])
+    m[0], m[-1] = d[0], d[-1]
+    x = np.clip(np.asarray(x, float), xk[0], xk[-1])
+    k = np.clip(np.searchsorted(xk, x) - 1, 0, len(h) - 1)
+    t = (x - xk[k]) / h[k]
+    h00 = (2 * t + 1) * (1 - t) ** 2
+    h10 = t * (1 - t) ** 2
+    h01 = t * t * (3 - 2 * t)
+    h11 = t * t * (t - 1)
+    return h00 * yk[k] + h10 * h[k] * m[k] + h01 * yk[k + 1] + h11 * h[k] * m[k + 1]
+
+
+def side_blend(z):
+    """0 on the medial side, 1 on the lateral side, smooth across the notch."""
+    return smoothstep((z - Z_MED_IN) / (Z_LAT_IN - Z_MED_IN))
+
+
+def outline(phi):
+    """Medial margin, medial notch edge, lateral notch edge, lateral margin (L)."""
+    zmin = pchip([PHI_END, -200.0, -60.0, 0.0, PHI_TOP],
+                 [-0.0340, -0.0385, -0.0385, -0.0260, -0.0140], phi)
+    zmax = pchip([PHI_END, -200.0, -60.0, 0.0, PHI_TOP],
+                 [0.0370, 0.0405, 0.0405, 0.0340, 0.0250], phi)
+    return zmin, np.full_like(phi, Z_MED_IN), np.full_like(phi, Z_LAT_IN), zmax
+
+
+def base_profiles(phis_deg, dy_med, dy_lat):
+    """Sagittal base profile points (x, y) at the given normal angles, per side."""
+    out = {}
+    for side, rk, xd, yd in (("med", R_MED, XD_MED, -0.023 + dy_med),
+                             ("lat", R_LAT, XD_LAT, -0.023 + dy_lat)):
+        # fine grid that contains every requested angle and -90 exactly
+        fine = np.unique(np.concatenate([
+            np.linspace(PHI_END - 1.0, PHI_TOP + 1.0, 6001), phis_deg, [-90.0]]))
+        psi = np.radians(fine)
+        r = pchip(R_KNOTS[::-1], rk[::-1], fine)
+        tx, ty = -np.sin(psi) * r, np.cos(psi) * r
+        dpsi = np.diff(psi)
+        cx = np.concatenate([[0.0], np.cumsum(0.5 * (tx[1:] + tx[:-1]) * dpsi)])
+        cy = np.concatenate([[0.0], np.cumsum(0.5 * (ty[1:] + ty[:-1]) * dpsi)])
+        i90 = np.searchsorted(fine, -90.0)
+        x = xd + cx - cx[i90]
+        y = yd + cy - cy[i90]
+        idx = np.searchsorted(fine, phis_deg)
+        out[side] = (x[idx], y[idx])
+    return out
+
+
+def surface(phi_deg, z, base):
+    """Surface points (L frame) for row angles phi_deg (n) x stations z (n, m)."""
+    s = side_blend(z)
+    bx = (1 - s) * base["med"][0][:, None] + s * base["lat"][0][:, None]
+    by = (1 - s) * base["med"][1][:, None] + s * base["lat"][1][:, None]
+    psi = np.radians(phi_deg)[:, None]
+    nx, ny = np.cos(psi), np.sin(psi)
+    # condyles: coronal convexity about each condyle's lowest line
+    cond = -((1 - s) * (z - ZC_MED) ** 2 / (2 * RCOR_MED)
+             + s * (z - ZC_LAT) ** 2 / (2 * RCOR_LAT))
+    # trochlea: groove with a higher lateral and a lower medial facet
+    u = z - Z_GROOVE
+    facet = np.where(u > 0, D_LAT * (1 - np.exp(-(u / W_LAT) ** 2)),
+                     D_MED * (1 - np.exp(-(u / W_MED) ** 2)))
+    edge = -(EDGE_DROP_LAT * (np.clip(z - EDGE_START_LAT, 0, None) / (Z_LAT_OUT - EDGE_START_LAT)) ** 2
+             + EDGE_DROP_MED * (np.clip(EDGE_START_MED - z, 0, None) / (EDGE_START_MED - Z_MED_OUT)) ** 2)
+    troch = facet + edge
+    wt = smoothstep((np.asarray(phi_deg)[:, None] - (-75.0)) / 50.0)
+    off = (1 - wt) * cond + wt * troch
+    x = bx + off * nx
+    y = by + off * ny
+    return np.stack([x, y, np.broadcast_to(z, x.shape)], axis=-1)
+
+
+def build(dy_med=0.0, dy_lat=0.0):
+    """Vertices (femur frame) and triangles (outward normals)."""
+    n_rows = N_TROCH_ROWS + N_COND_ROWS
+    phis = PHI_TOP - DPHI * np.arange(n_rows + 1)       # decreasing
+    zmin, zmi, zli, zmax = outline(phis)
+    cols = []
+    for a, b, n, last in ((zmin, zmi, NC_MED, False), (zmi, zli, NC_NOTCH, False),
+                          (zli, zmax, NC_LAT, True)):
+        t = np.linspace(0, 1, n + 1) if last else np.linspace(0, 1, n + 1)[:-1]
+        cols.append(a[:, None] + (b - a)[:, None] * t[None, :])
+    z = np.concatenate(cols, axis=1)                    # (rows+1, ncols+1)
+    base = base_profiles(phis, dy_med, dy_lat)
+    P = surface(phis, z, base) + O_L
+    nr, nc = P.shape[0], P.shape[1]
+    j1, j2 = NC_MED, NC_MED + NC_NOTCH
+    tris = []
+    for i in range(nr - 1):
+        notch_row = i >= N_TROCH_ROWS
+        for j in range(nc - 1):
+            if notch_row and j1 <= j < j2:
+                continue
+            a, b = i * nc + j, i * nc + j + 1
+            c, d = (i + 1) * nc + j, (i + 1) * nc + j + 1
+            # rows advance posteriorly (phi decreasing), columns laterally:
+            # (a, b, c) is counter-clockwise seen from outside the bone
+            tris.append((a, b, c))
+            tris.append((b, d, c))
+    V = P.reshape(-1, 3)
+    T = np.array(tris, dtype=np.int64)
+    used = np.unique(T)
+    remap = -np.ones(len(V), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    return V[used], remap[T]
+
+
+def plateau_frames():
+    """Unit normal and anterior in-plane axis of each plateau, tibia frame.
+
+    The plateau surface rises anteriorly (posterior slope) and falls away from
+    the intercondylar eminence (lateral plateau lower laterally, medial plateau
+    lower medially). Its upward normal therefore tilts posteriorly (-x) and
+    towards the plateau's own outer side (+z lateral, -z medial).
+    """
+    out = {}
+    for name, post, side, zs in (("lateral", LAT_POST_SLOPE, LAT_SIDE_SLOPE, +1.0),
+                                 ("medial", MED_POST_SLOPE, MED_SIDE_SLOPE, -1.0)):
+        a, b = math.radians(post), math.radians(side)
+        ant = np.array([math.cos(a), math.sin(a), 0.0])          # rises anteriorly
+        out_ml = np.array([0.0, -math.sin(b), zs * math.cos(b)])  # falls outward
+        n = np.cross(ant, out_ml) if zs < 0 else np.cross(out_ml, ant)
+        n /= np.linalg.norm(n)
+        if n[1] < 0:
+            n = -n
+        out[name] = (n, ant)
+    return out
+
+
+def support_points(V, frames):
+    """Vertex of each condyle that goes deepest along -normal (tibia frame)."""
+    VT = V - TIBIA_ORIGIN_F
+    res = {}
+    for name, zs in (("lateral", 1.0), ("medial", -1.0)):
+        n, _ = frames[name]
+        m = (VT[:, 2] * zs > 0.005) & (VT[:, 1] < 0.01)
+        k = np.argmin(VT[m] @ n)
+        res[name] = VT[m][k]
+    return res
+
+
+def place(frames):
+    """Shift each condyle vertically so it touches its plateau at y_T = 0."""
+    V, T, origins, dy = place_offsets(frames)
+    return V, T, origins
+
+
+def place_offsets(frames):
+    """Mesh, plateau origins and the per-condyle vertical shifts (m)."""
+    dy = {"medial": 0.0, "lateral": 0.0}
+    for _ in range(4):
+        V, T = build(dy["medial"], dy["lateral"])
+        sp = support_points(V, frames)
+        origins = {}
+        for name in sp:
+            n, _ = frames[name]
+            o = np.array([round(sp[name][0], 4), 0.0, round(sp[name][2], 4)])
+            d = (sp[name] - o) @ n           # signed distance of deepest vertex
+            dy[name] -= d / n[1]
+            origins[name] = o
+    V, T = build(dy["medial"], dy["lateral"])
+    return V, T, origins, dy
+
+
+def tri_normals(V, T):
+    e1 = V[T[:, 1]] - V[T[:, 0]]
+    e2 = V[T[:, 2]] - V[T[:, 0]]
+    return np.cross(e1, e2)
+
+
+def write_stl(path, V, T):
+    N = tri_normals(V, T)
+    N = N / np.linalg.norm(N, axis=1)[:, None]
+    rec = np.zeros(len(T), dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))
+    rec["n"] = N
+    rec["v"] = V[T]
+    header = b"kneesim default femur cartilage (right knee), femur frame, metres"
+    with open(path, "wb") as f:
+        f.write(header.ljust(80, b" "))
+        f.write(struct.pack("<I", len(T)))
+        f.write(rec.tobytes())
+
+
+def measure(V, T, origins, frames):
+    """Closed-form dimensions of the generated mesh (mm)."""
+    L = V - O_L
+    z = L[:, 2]
+    cond = L[:, 1] < -0.005          # distal/posterior condyle region
+    med = cond & (z < Z_MED_IN + 1e-6)
+    lat = cond & (z > Z_LAT_IN - 1e-6)
+    VT = V - TIBIA_ORIGIN_F
+    sp = {}
+    for name in ("medial", "lateral"):
+        n, _ = frames[name]
+        zs = 1.0 if name == "lateral" else -1.0
+        m = VT[:, 2] * zs > 0.005
+        k = np.argmin((VT[m] - origins[name]) @ n)
+        sp[name] = VT[m][k]
+    troch = L[:, 1] > 0.0
+    dims = {
+        "triangles": int(len(T)),
+        "vertices": int(len(V)),
+        "bicondylar_width_mm": 1e3 * float(z.max() - z.min()),
+        "medial_condyle_width_mm": 1e3 * float(z[med].max() - z[med].min()),
+        "lateral_condyle_width_mm": 1e3 * float(z[lat].max() - z[lat].min()),
+        "notch_width_mm": 1e3 * float(z[lat].min() - z[med].max()),
+        "ap_depth_mm": 1e3 * float(L[:, 0].max() - L[:, 0].min()),
+        "lateral_ap_mm": 1e3 * float(L[z > 0.012, 0].max() - L[z > 0.012, 0].min()),
+        "medial_ap_mm": 1e3 * float(L[z < -0.012, 0].max() - L[z < -0.012, 0].min()),
+        "height_mm": 1e3 * float(L[:, 1].max() - L[:, 1].min()),
+        "trochlea_lateral_facet_x_mm": 1e3 * float(L[troch & (z > 0.01), 0].max()),
+        "trochlea_medial_facet_x_mm": 1e3 * float(L[troch & (z < -0.008), 0].max()),
+        "area_mm2": 0.5e6 * float(np.linalg.norm(tri_normals(V, T), axis=1).sum()),
+        "contact_point_medial_T_m": [round(float(c), 6) for c in sp["medial"]],
+        "contact_point_lateral_T_m": [round(float(c), 6) for c in sp["lateral"]],
+        "bbox_min_F_m": [round(float(c), 6) for c in V.min(0)],
+        "bbox_max_F_m": [round(float(c), 6) for c in V.max(0)],
+    }
+    for k, v in list(dims.items()):
+        if isinstance(v, float):
+            dims[k] = round(v, 2)
+    return dims
+
+
+def write_plateaus(path, origins, frames):
+    lines = [
+        "# kneesim tibial plateau planes (right knee), written by",
+        "# tools/femur_mesh/generate_femur_cartilage.py -- do not edit by hand.",
+        "#",
+        "# All vectors in the TIBIA frame (x anterior, y superior, z lateral; at full",
+        "# extension aligned with the femur, origin at (0, -0.404, -0.001) m in the femur).",
+        "# SI units (m). normal_T: unit upward normal (the side the femur is on);",
+        "# penetration of a femur point p_T = dot(origin_T - p_T, normal_T) > 0.",
+        "# anterior_T: unit in-plane axis pointing anteriorly; the lateral in-plane axis is",
+        "# cross(anterior_T, normal_T) (points +z). The rectangle is centred on origin_T,",
+        "# half_ap along anterior_T, half_ml along the lateral axis.",
+        "#",
+        "# Slope conventions (Shelburne 2006 / Garg & Walker 1990): the plateau is higher",
+        "# anteriorly than posteriorly ('posterior slope'), so anterior_T rises",
+        "# (anterior_T.y = sin(slope) > 0) and the normal tilts POSTERIORLY (normal_T.x < 0).",
+        "# Lateral plateau '2 deg laterally' = lower laterally: normal tilts laterally (+z);",
+        "# medial plateau '2 deg medially' = lower medially: normal tilts medially (-z).",
+        "# Origins: under each condyle's contact point at full extension (the femur vertex",
+        "# deepest along -normal, x and z rounded to 0.1 mm), at y_T = 0 (0.404 m below",
+        "# the femoral head centre): both condyles touch their plane with zero penetration",
+        "# and the tibia is not abducted.",
+        "",
+    ]
+    for name, post, side in (("lateral", LAT_POST_SLOPE, LAT_SIDE_SLOPE),
+                             ("medial", MED_POST_SLOPE, MED_SIDE_SLOPE)):
+        n, ant = frames[name]
+        o = origins[name]
+        fmt = lambda v: "[" + ", ".join("%.6f" % c for c in v) + "]"
+        lines += [
+            "[%s]" % name,
+            "posterior_slope_deg = %.1f" % post,
+            "%s_slope_deg = %.1f   # falls %sly" % ("lateral" if name == "lateral" else "medial",
+                                                  side, name),
+            "origin_T = %s" % fmt(o),
+            "normal_T = %s" % fmt(n),
+            "anterior_T = %s" % fmt(ant),
+            "half_ap = %.4f" % PLATEAU_HALF_AP,
+            "half_ml = %.4f" % PLATEAU_HALF_ML,
+            "",
+        ]
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out-dir", default=os.path.join(here, "..", "..", "models", "knee"))
+    args = ap.parse_args()
+    os.makedirs(args.out_dir, exist_ok=True)
+    frames = plateau_frames()
+    V, T, origins = place(frames)
+    write_stl(os.path.join(args.out_dir, "femur_cartilage.stl"), V, T)
+    dims = measure(V, T, origins, frames)
+    dims["plateau_origin_lateral_T_m"] = [round(float(c), 6) for c in origins["lateral"]]
+    dims["plateau_origin_medial_T_m"] = [round(float(c), 6) for c in origins["medial"]]
+    with open(os.path.join(args.out_dir, "femur_cartilage_dims.json"), "w") as f:
+        json.dump(dims, f, indent=2, sort_keys=True)
+        f.write("\n")
+    write_plateaus(os.path.join(args.out_dir, "plateaus.toml"), origins, frames)
+    for k in sorted(dims):
+        print("%-32s %s" % (k, dims[k]))
+
+
+if __name__ == "__main__":
+    main()
