@@ -113,7 +113,14 @@ def outline(phi):
                  [-0.0340, -0.0385, -0.0385, -0.0260, -0.0140], phi)
     zmax = pchip([PHI_END, -200.0, -60.0, 0.0, PHI_TOP],
                  [0.0370, 0.0405, 0.0405, 0.0340, 0.0250], phi)
-    return zmin, np.full_like(phi, Z_MED_IN), np.full_like(phi, Z_LAT_IN), zmax
+    # notch edges are fixed where the notch is; on the trochlea the two inner
+    # grid lines relax to proportional spacing (no slivers where it narrows)
+    frac_m = NC_MED / (NC_MED + NC_NOTCH + NC_LAT)
+    frac_l = (NC_MED + NC_NOTCH) / (NC_MED + NC_NOTCH + NC_LAT)
+    w = smoothstep((phi - PHI_NOTCH) / 30.0)
+    zmi = (1 - w) * Z_MED_IN + w * (zmin + frac_m * (zmax - zmin))
+    zli = (1 - w) * Z_LAT_IN + w * (zmin + frac_l * (zmax - zmin))
+    return zmin, zmi, zli, zmax
 
 
 def base_profiles(phis_deg, dy_med, dy_lat):
