@@ -183,7 +183,8 @@ def main():
     import subprocess
     import tempfile
     with tempfile.TemporaryDirectory() as td:
-        shutil.copytree(os.path.join(SRC, "tools", "femur_mesh"), os.path.join(td, "tools", "femur_mesh"))
+        shutil.copytree(os.path.join(SRC, "tools", "femur_mesh"), os.path.join(td, "tools", "femur_mesh"),
+                        ignore=shutil.ignore_patterns("__pycache__"))
         os.makedirs(os.path.join(td, "models", "knee"))
         r = subprocess.run([sys.executable, os.path.join(td, "tools", "femur_mesh",
                                                          "design_patellar_path.py")],
