@@ -27,7 +27,6 @@ find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
-find_package(CLI11 CONFIG QUIET)
 find_package(PkgConfig REQUIRED)
 # Ipopt: the static optimizer of Computed Muscle Control (cmc/).
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
