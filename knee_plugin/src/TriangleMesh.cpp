@@ -1,0 +1,188 @@
+#include "kneesim/TriangleMesh.h"
+
+#include "kneesim/InputError.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace kneesim {
+
+using SimTK::Vec3;
+
+SimTK::Vec3 TriangleMesh::triangleCentroid(int t) const {
+    const auto& tri = triangles[t];
+    return (vertices[tri[0]] + vertices[tri[1]] + vertices[tri[2]]) / 3.0;
+}
+
+double TriangleMesh::triangleArea(int t) const {
+    const auto& tri = triangles[t];
+    const Vec3& a = vertices[tri[0]];
+    return 0.5 * SimTK::cross(vertices[tri[1]] - a, vertices[tri[2]] - a).norm();
+}
+
+SimTK::Vec3 TriangleMesh::triangleNormal(int t) const {
+    const auto& tri = triangles[t];
+    const Vec3& a = vertices[tri[0]];
+    const Vec3 c = SimTK::cross(vertices[tri[1]] - a, vertices[tri[2]] - a);
+    const double n = c.norm();
+    return n > 0 ? Vec3(c / n) : Vec3(0);
+}
+
+void TriangleMesh::calcCentroids(std::vector<SimTK::Vec3>& out) const {
+    out.resize(triangles.size());
+    for (int t = 0; t < getNumTriangles(); ++t) out[t] = triangleCentroid(t);
+}
+
+void TriangleMesh::calcAreas(std::vector<double>& out) const {
+    out.resize(triangles.size());
+    for (int t = 0; t < getNumTriangles(); ++t) out[t] = triangleArea(t);
+}
+
+void TriangleMesh::calcNormals(std::vector<SimTK::Vec3>& out) const {
+    out.resize(triangles.size());
+    for (int t = 0; t < getNumTriangles(); ++t) out[t] = triangleNormal(t);
+}
+
+double TriangleMesh::calcTotalArea() const {
+    double a = 0;
+    for (int t = 0; t < getNumTriangles(); ++t) a += triangleArea(t);
+    return a;
+}
+
+void TriangleMesh::calcBoundingBox(SimTK::Vec3& lo, SimTK::Vec3& hi) const {
+    if (vertices.empty()) { lo = hi = Vec3(0); return; }
+    lo = hi = vertices[0];
+    for (const Vec3& v : vertices)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], v[k]);
+            hi[k] = std::max(hi[k], v[k]);
+        }
+}
+
+void TriangleMesh::transformInPlace(const SimTK::Transform& X) {
+    for (Vec3& v : vertices) v = X * v;
+}
+
+namespace {
+
+void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+                TriangleMesh& out) {
+    const aiMatrix4x4 M = parent * node->mTransformation;
+    for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+        const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
+        const int base = static_cast<int>(out.vertices.size());
+        for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+            const aiVector3D p = M * mesh->mVertices[v];
+            out.vertices.emplace_back(p.x, p.y, p.z);
+        }
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+            const aiFace& face = mesh->mFaces[f];
+            if (face.mNumIndices != 3) continue;  // points / lines
+            out.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                                     base + static_cast<int>(face.mIndices[1]),
+                                     base + static_cast<int>(face.mIndices[2])});
+        }
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c)
+        appendNode(scene, node->mChildren[c], M, out);
+}
+
+}  // namespace
+
+TriangleMesh loadTriangleMesh(const std::string& path, const SimTK::Transform& X_BodyMesh,
+                              double scaleToMetres) {
+    if (!(scaleToMetres > 0) || !std::isfinite(scaleToMetres))
+        throw InputError(path, "scaleToMetres",
+                         "mesh scale must be a positive finite number, got " +
+                             std::to_string(scaleToMetres));
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        throw InputError(path, "", "mesh file does not exist");
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(path, "", "mesh path is a directory, expected a mesh file");
+
+    Assimp::Importer importer;
+    // Triangulate polygons and join duplicated vertices only: no winding flips,
+    // no generated normals, no removal of anything we did not ask for.
+    const aiScene* scene =
+        importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    if (!scene)
+        throw InputError(path, "",
+                         std::string("not a readable mesh (STL, OBJ, PLY, ...): assimp: ") +
+                             importer.GetErrorString());
+
+    TriangleMesh mesh;
+    mesh.sourcePath = path;
+    if (scene->mRootNode) {
+        appendNode(scene, scene->mRootNode, aiMatrix4x4(), mesh);
+    } else {  // no node graph: take every mesh with an identity placement
+        aiNode root;
+        std::vector<unsigned> all(scene->mNumMeshes);
+        for (unsigned m = 0; m < scene->mNumMeshes; ++m) all[m] = m;
+        root.mNumMeshes = scene->mNumMeshes;
+        root.mMeshes = all.data();
+        appendNode(scene, &root, aiMatrix4x4(), mesh);
+        root.mMeshes = nullptr;  // not owned by the node
+        root.mNumMeshes = 0;
+    }
+    if (mesh.triangles.empty())
+        throw InputError(path, "", "the file contains no triangles (empty mesh, or only points/lines)");
+
+    for (Vec3& v : mesh.vertices) {
+        v = X_BodyMesh * (scaleToMetres * v);
+        if (!v.isFinite())
+            throw InputError(path, "", "mesh has a non-finite vertex coordinate");
+    }
+
+    // Drop vertices no triangle uses (assimp keeps them for point/line faces).
+    {
+        std::vector<int> remap(mesh.vertices.size(), -1);
+        std::vector<Vec3> used;
+        used.reserve(mesh.vertices.size());
+        for (auto& tri : mesh.triangles)
+            for (int& i : tri) {
+                if (remap[i] < 0) { remap[i] = static_cast<int>(used.size()); used.push_back(mesh.vertices[i]); }
+                i = remap[i];
+            }
+        mesh.vertices.swap(used);
+    }
+
+    if (!(mesh.calcTotalArea() > 0))
+        throw InputError(path, "", "degenerate mesh: all " + std::to_string(mesh.getNumTriangles()) +
+                                       " triangles have zero area");
+    return mesh;
+}
+
+void writeStlBinary(const TriangleMesh& mesh, const std::string& path) {
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw InputError(path, "", "cannot open the file for writing");
+    char header[80];
+    std::memset(header, ' ', sizeof header);
+    const char* text = "kneesim binary STL";  // must not start with "solid"
+    std::memcpy(header, text, std::strlen(text));
+    out.write(header, 80);
+    const std::uint32_t n = static_cast<std::uint32_t>(mesh.triangles.size());
+    out.write(reinterpret_cast<const char*>(&n), 4);  // little-endian hosts (x86-64, arm64)
+    for (int t = 0; t < mesh.getNumTriangles(); ++t) {
+        float rec[12];
+        const Vec3 nrm = mesh.triangleNormal(t);
+        for (int k = 0; k < 3; ++k) rec[k] = static_cast<float>(nrm[k]);
+        for (int v = 0; v < 3; ++v)
+            for (int k = 0; k < 3; ++k)
+                rec[3 + 3 * v + k] = static_cast<float>(mesh.vertices[mesh.triangles[t][v]][k]);
+        out.write(reinterpret_cast<const char*>(rec), sizeof rec);
+        const std::uint16_t attr = 0;
+        out.write(reinterpret_cast<const char*>(&attr), 2);
+    }
+    if (!out) throw InputError(path, "", "write failed (disk full or permission denied?)");
+}
+
+}  // namespace kneesim
