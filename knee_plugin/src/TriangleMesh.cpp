@@ -3,6 +3,7 @@
 #include "kneesim/InputError.h"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -110,10 +111,16 @@ TriangleMesh loadTriangleMesh(const std::string& path, const SimTK::Transform& X
         throw InputError(path, "", "mesh path is a directory, expected a mesh file");
 
     Assimp::Importer importer;
-    // Triangulate polygons and join duplicated vertices only: no winding flips,
-    // no generated normals, no removal of anything we did not ask for.
-    const aiScene* scene =
-        importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    // Triangulate polygons and join duplicated vertices: no winding flips, no
+    // generated normals. File normals (STL stores one per facet, copied to its
+    // three vertices) are removed first, otherwise JoinIdenticalVertices keeps
+    // every vertex of a curved STL surface separate; we never use them anyway.
+    importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
+                                aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+                                    aiComponent_COLORS | aiComponent_TEXCOORDS |
+                                    aiComponent_BONEWEIGHTS);
+    const aiScene* scene = importer.ReadFile(
+        path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
     if (!scene)
         throw InputError(path, "",
                          std::string("not a readable mesh (STL, OBJ, PLY, ...): assimp: ") +
