@@ -114,13 +114,16 @@ public:
     bool dependsOnlyOnPositions() const override { return true; }
 
     // ---- contact evaluation ------------------------------------------------------
+    // The only place the cache is filled. Read through updCacheEntry():
+    // getCacheEntry() insists on the subsystem having reached Position, which
+    // it has not while its own realizePosition() runs.
     const ContactCache& getCache(const State& s) const {
+        ContactCache& cc = Value<ContactCache>::updDowncast(s.updCacheEntry(forcesIx_, cacheIx_));
         if (!s.isCacheValueRealized(forcesIx_, cacheIx_)) {
-            ContactCache& cc = Value<ContactCache>::updDowncast(s.updCacheEntry(forcesIx_, cacheIx_));
             compute(s, cc);
             s.markCacheValueRealized(forcesIx_, cacheIx_);
         }
-        return Value<ContactCache>::downcast(s.getCacheEntry(forcesIx_, cacheIx_));
+        return cc;
     }
 
     PlaneInMesh planeInMesh(int p, const Transform& X_MP) const {
