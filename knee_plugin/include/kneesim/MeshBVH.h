@@ -17,6 +17,7 @@
 // false positives, never a false negative). Callers do the exact per-point test.
 #include <SimTKcommon.h>
 
+#include <cmath>
 #include <vector>
 
 namespace kneesim {
@@ -61,14 +62,35 @@ public:
     template <class Visit>
     void forEachLeafOverlapping(const OrientedBox& box, Visit&& visit) const {
         if (nodes_.empty()) return;
+        // Per-query constants of the separating-axis test (as in overlaps()).
+        const SimTK::Mat33& B = box.R.asMat33();
+        double Bm[3][3], Ba[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) { Bm[i][j] = B(i, j); Ba[i][j] = std::abs(B(i, j)); }
+        const double hb0 = box.halfExtents[0], hb1 = box.halfExtents[1], hb2 = box.halfExtents[2];
+        double rb[3];
+        for (int i = 0; i < 3; ++i) rb[i] = hb0 * Ba[i][0] + hb1 * Ba[i][1] + hb2 * Ba[i][2];
+        const double c0 = box.center[0], c1 = box.center[1], c2 = box.center[2];
+
         int stack[kMaxDepth + 2];
         int top = 0;
         stack[top++] = 0;
         while (top > 0) {
-            const Node& nd = nodes_[stack[--top]];
-            if (!overlaps(nd.lo, nd.hi, box)) continue;
+            const int self = stack[--top];
+            const Node& nd = nodes_[self];
+            const double h0 = 0.5 * (nd.hi[0] - nd.lo[0]), h1 = 0.5 * (nd.hi[1] - nd.lo[1]),
+                         h2 = 0.5 * (nd.hi[2] - nd.lo[2]);
+            const double t0 = c0 - 0.5 * (nd.hi[0] + nd.lo[0]), t1 = c1 - 0.5 * (nd.hi[1] + nd.lo[1]),
+                         t2 = c2 - 0.5 * (nd.hi[2] + nd.lo[2]);
+            if (std::abs(t0) > h0 + rb[0] || std::abs(t1) > h1 + rb[1] || std::abs(t2) > h2 + rb[2]) continue;
+            if (std::abs(t0 * Bm[0][0] + t1 * Bm[1][0] + t2 * Bm[2][0]) >
+                    h0 * Ba[0][0] + h1 * Ba[1][0] + h2 * Ba[2][0] + hb0 ||
+                std::abs(t0 * Bm[0][1] + t1 * Bm[1][1] + t2 * Bm[2][1]) >
+                    h0 * Ba[0][1] + h1 * Ba[1][1] + h2 * Ba[2][1] + hb1 ||
+                std::abs(t0 * Bm[0][2] + t1 * Bm[1][2] + t2 * Bm[2][2]) >
+                    h0 * Ba[0][2] + h1 * Ba[1][2] + h2 * Ba[2][2] + hb2)
+                continue;
             if (nd.right < 0) { visit(nd.begin, nd.begin + nd.count); continue; }
-            const int self = static_cast<int>(&nd - nodes_.data());
             stack[top++] = nd.right;  // pushed first: popped after the left subtree
             stack[top++] = self + 1;
         }
