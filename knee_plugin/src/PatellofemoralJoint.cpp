@@ -2,6 +2,7 @@
 
 #include "kneesim/CsvTable.h"
 #include "kneesim/InputError.h"
+#include "kneesim/NaturalCubicSpline.h"
 
 #include <algorithm>
 #include <numeric>
@@ -29,11 +30,7 @@ PatellarPath loadPatellarPath(const std::string& csvPath) {
 }
 
 SimTK::Function* newInterpolatingSpline(const std::vector<double>& x, const std::vector<double>& y) {
-    SimTK::Vector xv(int(x.size())), yv(int(y.size()));
-    for (size_t i = 0; i < x.size(); ++i) { xv[int(i)] = x[i]; yv[int(i)] = y[i]; }
-    // Smoothing parameter 0: the GCV spline interpolates the points exactly.
-    SimTK::Spline s = SimTK::SplineFitter<SimTK::Real>::fitForSmoothingParameter(3, xv, yv, 0.0).getSpline();
-    return new SimTK::Spline(s);
+    return new NaturalCubicSpline(x, y);
 }
 
 SimTK::MobilizedBody::FunctionBased PatellofemoralJoint::create(SimTK::MobilizedBody& femur,

@@ -34,11 +34,23 @@ WrapResult wrapCylinder(const Vec3& p, const Vec3& b, double R, int quadrant) {
     const double dccw = wrap2Pi(phiB - phiP);  // ccw sweep P -> B about +z
     bool ccw;
     if (quadrant == 0) {
-        ccw = dccw <= M_PI;  // shorter side
+        ccw = dccw <= M_PI;  // shorter side; wraps only if the line cuts the cylinder
     } else {
+        // The quadrant is a half-plane (local +x, -x, +y or -y side) the path
+        // must stay on. A straight segment that clears the cylinder on the
+        // allowed side stays straight; one that cuts it, or passes it on the
+        // forbidden side, goes round the allowed side (the sweep that contains
+        // the quadrant direction). Sweeping a line across the cylinder is then
+        // continuous, and a segment far away on the allowed side never wraps.
         const int ax = quadrant > 0 ? quadrant : -quadrant;
         double phiC = (ax == 1) ? 0.0 : 0.5 * M_PI;
         if (quadrant < 0) phiC += M_PI;
+        const double ux = std::cos(phiC), uy = std::sin(phiC);
+        const double ex = b[0] - p[0], ey = b[1] - p[1], ee = ex * ex + ey * ey;
+        double t = ee > 0 ? -(p[0] * ex + p[1] * ey) / ee : 0.0;
+        t = std::min(1.0, std::max(0.0, t));
+        const double cx = p[0] + t * ex, cy = p[1] + t * ey;  // closest point to the axis
+        if (std::hypot(cx, cy) >= R && cx * ux + cy * uy >= 0) return straight(p, b);
         ccw = wrap2Pi(phiC - phiP) < dccw;  // ccw sweep contains the constrained side
     }
     const double sweep = ccw ? dccw : kTwoPi - dccw;

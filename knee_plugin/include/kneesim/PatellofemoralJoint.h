@@ -26,8 +26,8 @@ struct PatellarPath {
 /// distinct ty values. Errors are InputError naming the file.
 PatellarPath loadPatellarPath(const std::string& csvPath);
 
-/// An interpolating cubic spline through (x, y) as a Simbody Function
-/// (continuous second derivative; what FunctionBased mobilizers need).
+/// A natural cubic spline through (x, y) as a Simbody Function (continuous
+/// second derivative, linear beyond the data; see NaturalCubicSpline).
 SimTK::Function* newInterpolatingSpline(const std::vector<double>& x, const std::vector<double>& y);
 
 class PatellofemoralJoint {

@@ -13,7 +13,7 @@
 namespace kneesim {
 namespace {
 
-constexpr double kDeg = 180.0 / SimTK::Pi;
+constexpr double kDeg = 57.29577951308232;  // degrees per radian
 
 /// theta(t) rising smoothly 0 -> max over T and back to 0 over the next T (a
 /// raised cosine: zero speed at both ends and at the top), as extension = -theta.
