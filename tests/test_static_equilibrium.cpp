@@ -10,6 +10,16 @@
 using namespace kneesim;
 using SimTK::Vec3;
 
+namespace {
+EquilibriumOptions opts(double tol, int iterations, double maxStep) {
+    EquilibriumOptions o;
+    o.forceTolerance = tol;
+    o.maxIterations = iterations;
+    o.maxStep = maxStep;
+    return o;
+}
+}  // namespace
+
 TEST(StaticEquilibrium, SpringAndGravityOnASlider) {
     // A 2 kg block on a vertical slider hangs from a spring of stiffness 500 N/m
     // and rest length 0.1 m: equilibrium stretch = m g / k.
@@ -25,7 +35,7 @@ TEST(StaticEquilibrium, SpringAndGravityOnASlider) {
     sys.realizeTopology();
     SimTK::State s = sys.getDefaultState();
     block.setQ(s, -0.05);  // start compressed-ish: far from equilibrium
-    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, {1e-9, 200, 0.01, 1e-7});
+    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, opts(1e-9, 200, 0.01));
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_NEAR(block.getQ(s), -(0.1 + 2.0 * 9.81 / 500.0), 1e-9);
 }
@@ -44,7 +54,7 @@ TEST(StaticEquilibrium, FixedDirectionLoadOnAPendulum) {
     sys.realizeTopology();
     SimTK::State s = sys.getDefaultState();
     load.setLoad(s, Vec3(10, 0, 0), Vec3(0, -0.4, 0), Vec3(0));
-    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, {1e-10, 200, 0.05, 1e-7});
+    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, opts(1e-10, 200, 0.05));
     ASSERT_TRUE(r.converged) << r.message;
     double th = pend.getQ(s);
     EXPECT_NEAR(20.0 * th, 10.0 * 0.4 * std::cos(th), 1e-8);
@@ -63,7 +73,7 @@ TEST(StaticEquilibrium, ReportsFailureWhenThereIsNoEquilibrium) {
     sys.realizeTopology();
     SimTK::State s = sys.getDefaultState();
     load.setLoad(s, Vec3(0), Vec3(0), Vec3(0, 0, 1.0));
-    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, {1e-6, 20, 0.01, 1e-7});
+    EquilibriumResult r = solveStaticEquilibrium(sys, s, {SimTK::QIndex(0)}, opts(1e-6, 20, 0.01));
     EXPECT_FALSE(r.converged);
     EXPECT_NEAR(r.residual, 1.0, 1e-9);
     EXPECT_FALSE(r.message.empty());

@@ -20,6 +20,10 @@ struct PlaneContact {
     int count = 0;
     Vec3 cop_M{NaN}, cop_P{NaN}, cop_G{NaN};  // mesh-body, plane-body, Ground frames
     Vec3 normal_G{NaN};
+    // Everything this plane applies to the mesh body (normal forces and the
+    // edge-taper tangential forces): [moment about the mesh body origin; force], Ground.
+    SpatialVec onMesh_G{Vec3(0), Vec3(0)};
+    Vec3 meshOrigin_G{0};
 };
 
 struct ContactCache {
@@ -28,12 +32,34 @@ struct ContactCache {
 
 // Plane geometry re-expressed in the mesh body frame for one evaluation.
 struct PlaneInMesh {
-    double px, py, pz, nx, ny, nz, ax, ay, az, bx, by, bz, h1, h2, dmax;
+    double px, py, pz, nx, ny, nz, ax, ay, az, bx, by, bz, h1, h2, dmax, band, onset;
 };
+
+// Depth law per unit stiffness (see ContactPlane::onsetDepth_m): force g(d) and
+// energy e(d) with e' = g. delta = 0 is Eq 4's linear spring g = d, e = d^2/2;
+// delta > 0 starts quadratically (g = d^2 / (2 delta)) and joins the linear law
+// shifted by delta/2 with a continuous slope at d = delta.
+inline void depthLaw(double d, double delta, double& g, double& e) {
+    if (delta <= 0) { g = d; e = 0.5 * d * d; return; }
+    if (d < delta) { g = d * d / (2 * delta); e = d * d * d / (6 * delta); return; }
+    g = d - 0.5 * delta;
+    e = 0.5 * d * d - 0.5 * delta * d + delta * delta / 6;
+}
+
+// Edge taper (see ContactPlane::edgeBand_m): weight 1 inside, falling to 0 at
+// the rectangle edge as a C1 smoothstep over the band; returns w and dw/du.
+inline void edgeWeight(double u, double h, double band, double& w, double& dw) {
+    const double au = std::abs(u);
+    if (band <= 0 || au <= h - band) { w = 1; dw = 0; return; }
+    const double x = (h - au) / band;  // 1 at the inner band edge, 0 at the rectangle edge
+    w = x * x * (3 - 2 * x);
+    dw = -(u < 0 ? -1.0 : 1.0) * 6 * x * (1 - x) / band;
+}
 
 // Running sums for one plane.
 struct Accum {
     double F = 0, Mx = 0, My = 0, Mz = 0, area = 0, energy = 0, dmax = 0;
+    Vec3 T{0}, MT{0};  // edge-taper tangential force and its moment about the mesh origin (mesh frame)
     int count = 0;
 };
 
@@ -97,11 +123,14 @@ public:
         const ContactCache& cc = getCache(state);
         const MobilizedBody& meshMb = matter_.getMobilizedBody(meshBody_);
         const MobilizedBody& planeMb = matter_.getMobilizedBody(planeBody_);
+        const Vec3 planeOrigin_G = planeMb.getBodyOriginLocation(state);
         for (const PlaneContact& pc : cc.planes) {
             if (pc.count == 0) continue;
-            const Vec3 f_G = pc.force * pc.normal_G;
-            meshMb.applyForceToBodyPoint(state, pc.cop_M, f_G, bodyForces);
-            planeMb.applyForceToBodyPoint(state, pc.cop_P, -f_G, bodyForces);
+            // Equal and opposite on the two bodies, about the same point.
+            bodyForces[meshMb.getMobilizedBodyIndex()] += pc.onMesh_G;
+            const Vec3& F = pc.onMesh_G[1];
+            const Vec3 M_P = pc.onMesh_G[0] + cross(pc.meshOrigin_G - planeOrigin_G, F);
+            bodyForces[planeMb.getMobilizedBodyIndex()] -= SpatialVec(M_P, F);
         }
     }
 
@@ -133,7 +162,7 @@ public:
         const Vec3 a = X_MP.R() * Vec3(pl.axis1_T);
         const Vec3 b = X_MP.R() * Vec3(axis2_T_[p]);
         return {o[0], o[1], o[2], n[0], n[1], n[2], a[0], a[1], a[2], b[0], b[1], b[2],
-                pl.halfLength1_m, pl.halfLength2_m, pl.maxDepth_m};
+                pl.halfLength1_m, pl.halfLength2_m, pl.maxDepth_m, pl.edgeBand_m, pl.onsetDepth_m};
     }
 
     // The one per-triangle test, shared by the BVH and the plain path. Returns
@@ -148,16 +177,32 @@ public:
         return d;
     }
 
+    // Per triangle, PE = k w e(d) (Eq 4's spring, tapered by w near the edges);
+    // the force on the centroid is -dPE/dc = k w g(d) n - k e(d) grad(w).
     inline void accumulate(int j, const PlaneInMesh& q, Accum& acc) const {
         const double d = depthIfCounts(j, q);
         if (d < 0) return;
-        const double f = k_[j] * d;
+        double g, e;
+        depthLaw(d, q.onset, g, e);
+        double w = 1;
+        if (q.band > 0) {
+            const double sx = cx_[j] - q.px, sy = cy_[j] - q.py, sz = cz_[j] - q.pz;
+            double wu, dwu, wv, dwv;
+            edgeWeight(sx * q.ax + sy * q.ay + sz * q.az, q.h1, q.band, wu, dwu);
+            edgeWeight(sx * q.bx + sy * q.by + sz * q.bz, q.h2, q.band, wv, dwv);
+            w = wu * wv;
+            const double c = -k_[j] * e;
+            const Vec3 t = c * (dwu * wv * Vec3(q.ax, q.ay, q.az) + wu * dwv * Vec3(q.bx, q.by, q.bz));
+            acc.T += t;
+            acc.MT += cross(Vec3(cx_[j], cy_[j], cz_[j]), t);
+        }
+        const double f = k_[j] * w * g;
         acc.F += f;
         acc.Mx += f * cx_[j];
         acc.My += f * cy_[j];
         acc.Mz += f * cz_[j];
         acc.area += area_[j];
-        acc.energy += 0.5 * f * d;
+        acc.energy += k_[j] * w * e;
         acc.dmax = std::max(acc.dmax, d);
         ++acc.count;
     }
@@ -198,6 +243,12 @@ public:
             pc.maxDepth = acc.dmax;
             pc.count = acc.count;
             pc.normal_G = X_GP.R() * Vec3(planes_[p].normal_T);
+            pc.meshOrigin_G = X_GM.p();
+            // Normal resultant (moment sum over f c) plus tangential taper terms.
+            const Vec3 n_M = X_MP.R() * Vec3(planes_[p].normal_T);
+            const Vec3 F_M = acc.F * n_M + acc.T;
+            const Vec3 M_M = cross(Vec3(acc.Mx, acc.My, acc.Mz), n_M) + acc.MT;
+            pc.onMesh_G = SpatialVec(X_GM.R() * M_M, X_GM.R() * F_M);
             if (acc.count > 0 && acc.F > 0) {
                 pc.cop_M = Vec3(acc.Mx, acc.My, acc.Mz) / acc.F;
                 pc.cop_P = X_PM * pc.cop_M;
@@ -220,7 +271,16 @@ public:
             const PlaneInMesh q = planeInMesh(p, X_MP);
             forEachCandidate(q, [&](int j) {
                 const double d = depthIfCounts(j, q);
-                if (d >= 0) out[orig_[j]] += kpa * d;
+                if (d < 0) return;
+                double wu = 1, wv = 1, dw;
+                if (q.band > 0) {
+                    const double sx = cx_[j] - q.px, sy = cy_[j] - q.py, sz = cz_[j] - q.pz;
+                    edgeWeight(sx * q.ax + sy * q.ay + sz * q.az, q.h1, q.band, wu, dw);
+                    edgeWeight(sx * q.bx + sy * q.by + sz * q.bz, q.h2, q.band, wv, dw);
+                }
+                double g, e;
+                depthLaw(d, q.onset, g, e);
+                out[orig_[j]] += kpa * wu * wv * g;
             });
         }
     }
@@ -314,18 +374,16 @@ double CartilageContact::getPlanePotentialEnergy(const State& s, int p) const {
 
 SpatialVec CartilageContact::getForceOnPlaneBody(const State& s, int p) const {
     const PlaneContact& pc = KNEESIM_PLANE(s, p);
-    if (pc.count == 0 || !(pc.force > 0)) return SpatialVec(Vec3(0), Vec3(0));
-    const Vec3 f = -pc.force * pc.normal_G;
+    if (pc.count == 0) return SpatialVec(Vec3(0), Vec3(0));
+    const Vec3& F = pc.onMesh_G[1];
     const Vec3 o = getImpl().matter_.getMobilizedBody(getImpl().planeBody_).getBodyOriginLocation(s);
-    return SpatialVec(cross(pc.cop_G - o, f), f);
+    return -SpatialVec(pc.onMesh_G[0] + cross(pc.meshOrigin_G - o, F), F);
 }
 
 SpatialVec CartilageContact::getForceOnMeshBody(const State& s, int p) const {
     const PlaneContact& pc = KNEESIM_PLANE(s, p);
-    if (pc.count == 0 || !(pc.force > 0)) return SpatialVec(Vec3(0), Vec3(0));
-    const Vec3 f = pc.force * pc.normal_G;
-    const Vec3 o = getImpl().matter_.getMobilizedBody(getImpl().meshBody_).getBodyOriginLocation(s);
-    return SpatialVec(cross(pc.cop_G - o, f), f);
+    if (pc.count == 0) return SpatialVec(Vec3(0), Vec3(0));
+    return pc.onMesh_G;
 }
 
 #undef KNEESIM_PLANE

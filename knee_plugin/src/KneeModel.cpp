@@ -138,6 +138,8 @@ KneeModel::KneeModel(const ModelSpec& spec)
             cp.halfLength1_m = p.halfLengthAP_m;
             cp.halfLength2_m = p.halfLengthML_m;
             cp.maxDepth_m = p.maxDepth_m;
+            cp.edgeBand_m = p.edgeBand_m;
+            cp.onsetDepth_m = p.onsetDepth_m;
             planes.push_back(cp);
         }
         ElasticFoundation ef;
@@ -219,8 +221,23 @@ void KneeModel::addPrescribedCoordinate(const SimTK::MobilizedBody& b, int mobil
     system_.realizeTopology();
 }
 
+void KneeModel::addCoordinateDamper(const SimTK::MobilizedBody& b, int mobilizerU, double damping) {
+    SimTK::Force::MobilityLinearDamper(forces_, b, SimTK::MobilizerUIndex(mobilizerU), damping);
+    system_.realizeTopology();
+}
+
 SimTK::QIndex KneeModel::extensionQ(const SimTK::State& s) const {
     return SimTK::QIndex(tibiofemoral_.getFirstQIndex(s) + TibiofemoralJoint::Extension);
+}
+
+std::vector<double> KneeModel::secondaryKneeMaxSteps() const {
+    std::vector<double> m;
+    if (hasTibiofemoralJoint())
+        for (int i = 0; i < 6; ++i)
+            if (i != TibiofemoralJoint::Extension)
+                m.push_back(i == TibiofemoralJoint::Adduction || i == TibiofemoralJoint::InternalRotation ? 0.05 : 0.002);
+    if (hasPatellofemoralJoint()) m.push_back(0.002);
+    return m;
 }
 
 std::vector<SimTK::QIndex> KneeModel::secondaryKneeQs(const SimTK::State& s) const {

@@ -178,7 +178,7 @@ void readContact(const FieldTable& top, ModelSpec& spec) {
         p.name = raw.reqString("name");
         FieldTable t = raw.renamed("contact.planes." + p.name);
         t.allowOnly({"name", "origin_m", "normal", "anterior_axis", "half_length_ap_m",
-                     "half_length_ml_m", "max_depth_m", "note"});
+                     "half_length_ml_m", "max_depth_m", "edge_band_m", "onset_depth_m", "note"});
         p.origin_m = t.reqVec3("origin_m");
         p.normal = t.reqVec3("normal");
         if (p.normal.norm() < 1e-9) t.fail("normal", "expected a non-zero vector");
@@ -189,6 +189,12 @@ void readContact(const FieldTable& top, ModelSpec& spec) {
         p.halfLengthML_m = t.reqPositive("half_length_ml_m");
         p.maxDepth_m = t.number("max_depth_m", p.maxDepth_m);
         if (!(p.maxDepth_m > 0)) t.fail("max_depth_m", "expected a positive depth");
+        p.edgeBand_m = t.number("edge_band_m", 0.0);
+        p.onsetDepth_m = t.number("onset_depth_m", 0.0);
+        if (p.onsetDepth_m < 0 || p.onsetDepth_m >= p.maxDepth_m)
+            t.fail("onset_depth_m", "expected a depth in [0, max_depth_m)");
+        if (p.edgeBand_m < 0 || p.edgeBand_m >= std::min(p.halfLengthAP_m, p.halfLengthML_m))
+            t.fail("edge_band_m", "expected a band in [0, the smaller half length)");
         s.planes.push_back(p);
     }
     if (s.planes.empty()) c->fail("planes", "expected at least one [[contact.planes]] block");

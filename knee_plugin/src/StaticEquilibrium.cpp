@@ -29,6 +29,9 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
     }
     s.updU() = 0;
     const int n = int(freeQ.size());
+    // The callback (e.g. muscle fibers back in equilibrium) runs at every
+    // point, finite-difference points included, so the stiffness includes the
+    // muscles' series compliance; it must be accurate far below the FD step.
     auto residualAt = [&](SimTK::State& st) {
         if (opt.onConfigurationChange) opt.onConfigurationChange(st);
         SimTK::Vector f = calcGeneralizedAppliedForces(system, st);
@@ -38,6 +41,8 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
     };
     Eigen::VectorXd f = residualAt(s);
     Eigen::MatrixXd J(n, n);
+    double lambda = 1e-6;
+    double fdStep = opt.finiteDifferenceStep;
     for (r.iterations = 0; r.iterations < opt.maxIterations; ++r.iterations) {
         r.residual = f.cwiseAbs().maxCoeff();
         if (!std::isfinite(r.residual)) {
@@ -53,24 +58,58 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
         for (int j = 0; j < n; ++j) {
             double& q = s.updQ()[int(freeQ[j])];
             const double q0 = q;
-            q = q0 + opt.finiteDifferenceStep;
-            J.col(j) = (residualAt(s) - f) / opt.finiteDifferenceStep;
+            q = q0 + fdStep;
+            J.col(j) = (residualAt(s) - f) / fdStep;
             q = q0;
         }
-        Eigen::VectorXd dq = J.colPivHouseholderQr().solve(-f);
-        if (!dq.allFinite()) dq = -f * 1e-6;  // singular stiffness: tiny gradient-like step
-        double biggest = dq.cwiseAbs().maxCoeff();
-        if (biggest > opt.maxStep) dq *= opt.maxStep / biggest;
-        // Backtracking on the residual norm.
-        const double norm0 = f.norm();
+        // Levenberg-Marquardt step on the residual: Newton's step where the
+        // forces are smooth, bending toward steepest descent of |f|^2 (larger
+        // lambda) where contact and ligament engagement make them kinked.
+        const Eigen::MatrixXd JtJ = J.transpose() * J;
+        const Eigen::VectorXd g = J.transpose() * f;
         Eigen::VectorXd q0(n);
         for (int j = 0; j < n; ++j) q0[j] = s.getQ()[int(freeQ[j])];
-        double alpha = 1.0;
+        const double norm0 = f.norm();
         Eigen::VectorXd fNew;
-        for (int k = 0; k < 12; ++k, alpha *= 0.5) {
-            for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q0[j] + alpha * dq[j];
+        bool accepted = false;
+        for (int k = 0; k < 16 && !accepted; ++k) {
+            Eigen::MatrixXd A = JtJ;
+            for (int j = 0; j < n; ++j) A(j, j) += lambda * std::max(JtJ(j, j), 1e-12);
+            Eigen::VectorXd dq = A.ldlt().solve(-g);
+            if (!dq.allFinite()) { lambda *= 10; continue; }
+            // Shorten (keeping the direction) so no coordinate moves more than its limit.
+            double scale = 1.0;
+            for (int j = 0; j < n; ++j) {
+                double lim = j < int(opt.maxStepPerQ.size()) ? opt.maxStepPerQ[j] : opt.maxStep;
+                if (std::abs(dq[j]) * scale > lim) scale = lim / std::abs(dq[j]);
+            }
+            dq *= scale;
+            for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q0[j] + dq[j];
             fNew = residualAt(s);
-            if (fNew.norm() < norm0 || k == 11) break;
+            if (fNew.allFinite() && fNew.norm() < norm0) {
+                accepted = true;
+                lambda = std::max(lambda / 3, 1e-9);
+            } else {
+                lambda *= 4;
+            }
+        }
+        if (!accepted) {
+            for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q0[j];
+            f = residualAt(s);
+            // No decrease in any direction tried: the stiffness from a tiny
+            // difference step is unreliable where many triangles engage and
+            // ligaments go taut (kinks in the force). Retry with a coarser,
+            // smoothing step before giving up.
+            if (fdStep < 1e3 * opt.finiteDifferenceStep) {
+                fdStep *= 10;
+                lambda = 1e-3;
+                continue;
+            }
+            r.residual = f.cwiseAbs().maxCoeff();
+            std::ostringstream msg;
+            msg << "stalled after " << r.iterations << " iterations (residual " << r.residual << ")";
+            r.message = msg.str();
+            return r;
         }
         f = fNew;
     }

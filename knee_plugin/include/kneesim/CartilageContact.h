@@ -69,6 +69,20 @@ struct ContactPlane {
     double halfLength1_m = 0.02;       ///< along axis1
     double halfLength2_m = 0.02;       ///< along axis2 = normal x axis1
     double maxDepth_m = 0.01;          ///< deeper centroids do not count
+    /// Width of an edge band inside the rectangle over which a triangle's
+    /// stiffness tapers smoothly (C1) from full to zero at the edge. 0 (default)
+    /// is the seed's hard-edged plane: a triangle crossing the edge while
+    /// penetrating then makes the force jump by k_i d_i, which stalls quasi-static
+    /// solvers and breaks energy conservation. With a band the force stays
+    /// continuous and conservative (the taper's gradient adds a small in-plane
+    /// force, -1/2 k d^2 grad w, applied at the centroid).
+    double edgeBand_m = 0.0;
+    /// Depth over which a triangle's force starts quadratically before joining
+    /// Eq 4's linear law (shifted by half this depth, continuous slope). 0
+    /// (default) is Eq 4 exactly; a few micrometres make the total force C1
+    /// (no stiffness jump as each triangle engages), which Newton-type
+    /// equilibrium solvers need, at a force change of k_i * onset / 2 per triangle.
+    double onsetDepth_m = 0.0;
 };
 
 class CartilageContact : public SimTK::Force::Custom {

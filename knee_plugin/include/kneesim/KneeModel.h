@@ -75,9 +75,16 @@ public:
     /// of the function). Re-realizes topology: call before making states.
     void addPrescribedCoordinate(const SimTK::MobilizedBody& body, int mobilizerQ, const SimTK::Function* qOfTime);
 
+    /// Viscous damping on one mobilizer speed (N s/m or N m s/rad), e.g. to let
+    /// a rig settle dynamically; it adds no static force. Re-realizes topology.
+    void addCoordinateDamper(const SimTK::MobilizedBody& body, int mobilizerU, double damping);
+
     /// q indices of the coordinates that are free in a laxity test at a fixed
     /// flexion: the five secondary tibiofemoral coordinates and the patella.
     std::vector<SimTK::QIndex> secondaryKneeQs(const SimTK::State& s) const;
+    /// Step limits for an equilibrium solve over secondaryKneeQs(): 0.05 rad for
+    /// rotations, 2 mm for translations.
+    std::vector<double> secondaryKneeMaxSteps() const;
     /// q index of the tibiofemoral extension coordinate (flexion = -q).
     SimTK::QIndex extensionQ(const SimTK::State& s) const;
 

@@ -79,6 +79,8 @@ struct ContactPlaneSpec {
     double halfLengthAP_m = 0;          ///< along axis 1
     double halfLengthML_m = 0;          ///< along normal x axis 1
     double maxDepth_m = 0.01;
+    double edgeBand_m = 0.0;            ///< smooth stiffness taper at the edges (0: hard edge)
+    double onsetDepth_m = 0.0;          ///< quadratic onset of each triangle's force (0: Eq 4 exactly)
 };
 
 /// Elastic-foundation cartilage contact (seed Eq 4).

@@ -3,8 +3,8 @@
 // generalized applied forces on them (gravity, ligaments, contact, muscles at
 // their current fiber states, external loads) vanish with all speeds zero.
 // The other coordinates stay where the State has them (e.g. a prescribed
-// flexion angle). Damped Newton iteration with a forward-difference stiffness
-// matrix, a per-step move limit and a backtracking line search; it is the fast
+// flexion angle). Levenberg-Marquardt iteration on the residual with a
+// forward-difference stiffness matrix and a per-step move limit; it is the fast
 // alternative to a long damped forward simulation (seed Chapter 3: "the model
 // settled at an equilibrium position").
 #include <simbody/Simbody.h>
@@ -16,9 +16,12 @@
 namespace kneesim {
 
 struct EquilibriumOptions {
-    double forceTolerance = 1e-3;   ///< max |generalized force| on free coords (N or N m)
+    double forceTolerance = 1e-2;   ///< max |generalized force| on free coords (N or N m)
     int maxIterations = 200;
     double maxStep = 0.002;         ///< max change of any free q per iteration (m or rad)
+    /// Per free coordinate max change per iteration (same order as freeQ);
+    /// overrides maxStep when given (e.g. 2 mm for translations, 0.05 rad for rotations).
+    std::vector<double> maxStepPerQ;
     double finiteDifferenceStep = 1e-7;
     /// Called after every change of q, before forces are evaluated: e.g. to put
     /// muscle fibers back in equilibrium with the new path lengths.

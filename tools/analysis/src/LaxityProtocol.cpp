@@ -40,6 +40,20 @@ private:
     double a_, w_, end_;
 };
 
+/// A constant whose value a rig can change between runs (the flexion angle the
+/// settling constraint holds).
+class HeldValue : public SimTK::Function {
+public:
+    explicit HeldValue(std::shared_ptr<double> v) : v_(std::move(v)) {}
+    SimTK::Real calcValue(const SimTK::Vector&) const override { return *v_; }
+    SimTK::Real calcDerivative(const SimTK::Array_<int>&, const SimTK::Vector&) const override { return 0; }
+    int getArgumentSize() const override { return 1; }
+    int getMaxDerivativeOrder() const override { return 2; }
+
+private:
+    std::shared_ptr<double> v_;
+};
+
 struct LoadAxes {
     SimTK::Vec3 direction;  // unit, femur frame
     bool isTorque;
@@ -123,6 +137,48 @@ LaxityRig::LaxityRig(const ModelSpec& spec) : spec_(spec), model_(std::make_uniq
     if (!model_->hasTibiofemoralJoint())
         throw InputError(spec.sourceFile, "joints", "the laxity protocols need a tibiofemoral_6dof joint");
     load_ = &model_->addBodyLoad("tibia", "femur");
+    // For dynamic settling only (neither changes any static equilibrium): the
+    // flexion can be held by a constraint, and the free coordinates get viscous
+    // damping near critical for the tibia and patella (translations N s/m,
+    // rotations N m s/rad).
+    heldExtension_ = std::make_shared<double>(0.0);
+    model_->addPrescribedCoordinate(model_->tibiofemoral(), TibiofemoralJoint::Extension, new HeldValue(heldExtension_));
+    for (int i : {TibiofemoralJoint::Adduction, TibiofemoralJoint::InternalRotation})
+        model_->addCoordinateDamper(model_->tibiofemoral(), i, 0.1);
+    for (int i : {TibiofemoralJoint::TranslationX, TibiofemoralJoint::TranslationY, TibiofemoralJoint::TranslationZ})
+        model_->addCoordinateDamper(model_->tibiofemoral(), i, 2000.0);
+    if (model_->hasPatellofemoralJoint()) model_->addCoordinateDamper(model_->patellofemoral(), 0, 400.0);
+}
+
+void LaxityRig::settleDynamically(SimTK::State& s, double duration_s, const LaxityOptions& o) const {
+    const KneeModel& m = *model_;
+    *heldExtension_ = s.getQ()[m.extensionQ(s)];
+    s.updU() = 0;
+    const double t0 = s.getTime();
+    SimTK::RungeKuttaMersonIntegrator integ(m.system());
+    integ.setAccuracy(std::max(o.integratorAccuracy, 1e-5));
+    integ.setConstraintTolerance(1e-8);
+    SimTK::TimeStepper ts(m.system(), integ);
+    ts.initialize(s);
+    ts.stepTo(t0 + duration_s);
+    const SimTK::State& e = integ.getState();
+    s.updQ() = e.getQ();
+    s.updZ() = e.getZ();
+    s.updU() = 0;
+    s.setTime(t0);
+}
+
+EquilibriumResult LaxityRig::solveEquilibrium(SimTK::State& s, const LaxityOptions& o) const {
+    const KneeModel& m = *model_;
+    EquilibriumOptions eo = o.equilibrium;
+    eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    eo.maxStepPerQ = m.secondaryKneeMaxSteps();
+    EquilibriumResult r = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
+    for (int attempt = 0; attempt < 2 && !r.converged; ++attempt) {
+        settleDynamically(s, 0.5, o);
+        r = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
+    }
+    return r;
 }
 
 LaxityRig::~LaxityRig() = default;
@@ -135,11 +191,20 @@ std::vector<std::string> LaxityRig::bundleNames() const {
 }
 
 EquilibriumResult LaxityRig::solveNeutral(SimTK::State& s, double flexion_deg, const LaxityOptions& o) const {
-    s.updQ()[model_->extensionQ(s)] = -flexion_deg / kDeg;
-    EquilibriumOptions eo = o.equilibrium;
     const KneeModel& m = *model_;
-    eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
-    return solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
+    // Continuation in flexion from the state's current angle: each solve starts
+    // close to its answer (a flexed knee started from the extended secondary
+    // coordinates would begin centimetres deep in the condyles).
+    const SimTK::QIndex qe = m.extensionQ(s);
+    const double from_deg = -s.getQ()[qe] * kDeg;
+    const int n = std::max(1, int(std::ceil(std::abs(flexion_deg - from_deg) / 10.0)));
+    EquilibriumResult r;
+    for (int k = 1; k <= n; ++k) {
+        s.updQ()[qe] = -(from_deg + (flexion_deg - from_deg) * k / n) / kDeg;
+        r = solveEquilibrium(s, o);
+        if (!r.converged && k < n) r.converged = true;  // intermediate angles only guide
+    }
+    return r;
 }
 
 LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const LaxityOptions& o) const {
@@ -168,6 +233,7 @@ LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const Laxi
 
     EquilibriumOptions eo = o.equilibrium;
     eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    eo.maxStepPerQ = m.secondaryKneeMaxSteps();
     const std::vector<SimTK::QIndex> freeQ = m.secondaryKneeQs(s);
 
     auto record = [&](const SimTK::State& st, double load, const EquilibriumResult& r) {
@@ -211,12 +277,10 @@ LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const Laxi
             double load = dir * peak * k / o.loadSteps;
             SimTK::Vec3 v = load * axes.direction;
             load_->setLoad(sd, axes.isTorque ? SimTK::Vec3(0) : v, point_T, axes.isTorque ? v : SimTK::Vec3(0));
-            EquilibriumResult r = solveStaticEquilibrium(m.system(), sd, freeQ, eo);
-            if (!r.converged) {
+            EquilibriumResult r = solveEquilibrium(sd, o);
+            if (!r.converged)  // keep the step (flagged) and go on from it
                 curve.failure += std::string(curve.failure.empty() ? "" : "; ") + "no equilibrium at load " +
                                  std::to_string(load) + " (" + r.message + ")";
-                break;
-            }
             record(sd, load, r);
         }
     }
@@ -252,6 +316,7 @@ PassiveFlexionResult LaxityRig::runPassiveFlexion(const LaxityOptions& o) const 
     s.setTime(0);
     EquilibriumOptions eo = o.equilibrium;
     eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
+    eo.maxStepPerQ = m.secondaryKneeMaxSteps();
     s.updQ()[m.extensionQ(s)] = 0;
     EquilibriumResult r0 = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
     if (!r0.converged) {

@@ -114,10 +114,21 @@ public:
     /// Zero-load equilibrium of the free coordinates at a flexion angle.
     EquilibriumResult solveNeutral(SimTK::State& s, double flexion_deg, const LaxityOptions& options) const;
 
+    /// Equilibrium of the free coordinates at the state's flexion and load:
+    /// the quasi-static solver, and where it stalls (a soft neutral zone with
+    /// stiffening ligaments), a damped dynamic settle with flexion held, then the
+    /// solver again from there.
+    EquilibriumResult solveEquilibrium(SimTK::State& s, const LaxityOptions& options) const;
+
 private:
+    /// Integrate with flexion held at its current value and viscous damping on
+    /// the free coordinates for `duration_s`; leaves u = 0.
+    void settleDynamically(SimTK::State& s, double duration_s, const LaxityOptions& options) const;
+
     ModelSpec spec_;
     std::unique_ptr<KneeModel> model_;
     const BodyLoad* load_ = nullptr;
+    std::shared_ptr<double> heldExtension_;  ///< target of the flexion-holding constraint
 };
 
 }  // namespace kneesim
