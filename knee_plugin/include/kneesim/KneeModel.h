@@ -55,6 +55,7 @@ public:
     /// Null when the model has none.
     const LigamentSet* ligaments() const { return ligaments_.get(); }
     const CartilageContact* contact() const { return contact_.get(); }
+    CartilageContact* updContact() { return contact_.get(); }
     int getNumMuscles() const { return int(muscles_.size()); }
     const ThelenMuscle& muscle(int i) const { return *muscles_[i]; }
     int findMuscle(const std::string& name) const;  ///< -1 if absent

@@ -106,6 +106,8 @@ public:
     ~LaxityRig();
 
     const KneeModel& model() const { return *model_; }
+    /// The external load on the tibia (directions in the femur frame).
+    const BodyLoad& load() const { return *load_; }
     std::vector<std::string> bundleNames() const;
 
     LoadCurve runLoadTest(LaxityTest test, double flexion_deg, const LaxityOptions& options) const;

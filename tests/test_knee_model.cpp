@@ -1,0 +1,150 @@
+// The assembled knee: slack lengths from reference strains (checked against hand
+// geometry), energy conservation of a drop test with damping off, the real MRI
+// femur cartilage settling under a compressive load, and bad-input errors.
+#include "kneesim/BodyLoad.h"
+#include "kneesim/CartilageContact.h"
+#include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+#include "kneesim/LaxityProtocol.h"
+#include "kneesim/LigamentSet.h"
+#include "kneesim/ModelFile.h"
+#include "kneesim/TibiofemoralJoint.h"
+#include "kneesim/TriangleMesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace kneesim;
+using SimTK::Vec3;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kKnee = std::string(KNEESIM_MODEL_DIR) + "/knee/knee.toml";
+}
+
+TEST(KneeModel, SlackLengthsComeFromReferenceStrainsAtFullExtension) {
+    ModelSpec spec = loadModelSpec(kKnee);
+    KneeModel m(spec);
+    SimTK::State s = m.system().getDefaultState();
+    m.system().realize(s, SimTK::Stage::Position);
+    const LigamentSet& L = *m.ligaments();
+    ASSERT_EQ(L.getNumBundles(), 19);
+    for (int i = 0; i < L.getNumBundles(); ++i) {
+        const LigamentSpec& ls = *spec.findLigament(L.getBundle(i).name);
+        EXPECT_NEAR(L.getStrain(s, i), ls.referenceStrain, 1e-12) << ls.name;
+        if (!ls.wrapSphere.empty() || ls.origin.body != "femur" || ls.insertion.body != "tibia") continue;
+        // Hand geometry at full extension: frames aligned, tibia origin at
+        // (0, -0.404, -0.001) in the femur frame (seed Chapter 3).
+        Vec3 tibia = ls.insertion.point_m + Vec3(0, -0.404, -0.001);
+        double lref = (tibia - ls.origin.point_m).norm();
+        EXPECT_NEAR(L.getSlackLength(i), lref / (1 + ls.referenceStrain), 1e-12) << ls.name;
+    }
+}
+
+TEST(KneeModel, AclDeficientVariantIsData) {
+    std::string f = std::string(KNEESIM_TEST_TMP_DIR) + "/acl_def.toml";
+    fs::create_directories(KNEESIM_TEST_TMP_DIR);
+    std::ofstream(f) << "base = \"" << kKnee << "\"\nremove_ligaments = [\"aACL\", \"pACL\"]\n";
+    KneeModel m(loadModelSpec(f));
+    EXPECT_EQ(m.ligaments()->getNumBundles(), 17);
+    EXPECT_EQ(m.ligaments()->findBundle("aACL"), -1);
+}
+
+TEST(KneeModel, DropTestConservesEnergyWithDampingOff) {
+    // Femur fixed, tibia and patella free under gravity, no muscles, ligament
+    // damping 0, contact undamped (the seed's): every force is conservative, so
+    // kinetic + gravitational + ligament + contact energy must stay constant.
+    ModelSpec spec = loadModelSpec(kKnee);
+    spec.muscles.clear();
+    for (auto& l : spec.ligaments) l.damping_Ns_per_m = 0;
+    KneeModel m(spec);
+    SimTK::State s = m.initialState();
+    TibiofemoralCoordinates c = TibiofemoralJoint::getCoordinates(s, m.tibiofemoral());
+    c.translation_m[1] += 0.001;  // released 1 mm above, slightly flexed and rotated
+    c.flexion_rad = 0.05;
+    c.internalRotation_rad = 0.02;
+    TibiofemoralJoint::setCoordinates(s, m.tibiofemoral(), c);
+    m.system().realize(s, SimTK::Stage::Dynamics);
+    const double E0 = m.system().calcEnergy(s);
+    SimTK::RungeKuttaMersonIntegrator integ(m.system());
+    integ.setAccuracy(1e-9);
+    SimTK::TimeStepper ts(m.system(), integ);
+    ts.initialize(s);
+    double maxDrift = 0, maxKE = 0, maxContact = 0;
+    for (double t = 0.01; t <= 1.0 + 1e-12; t += 0.01) {
+        ts.stepTo(t);
+        const SimTK::State& st = integ.getState();
+        m.system().realize(st, SimTK::Stage::Dynamics);
+        maxDrift = std::max(maxDrift, std::abs(m.system().calcEnergy(st) - E0));
+        maxKE = std::max(maxKE, m.system().calcKineticEnergy(st));
+        maxContact = std::max(maxContact, m.contact()->getNormalForce(st, 0) + m.contact()->getNormalForce(st, 1));
+    }
+    std::printf("drop test: energy drift %.3g J over 1 s (|E0| %.3g J, peak KE %.3g J, peak contact %.0f N)\n",
+                maxDrift, std::abs(E0), maxKE, maxContact);
+    EXPECT_GT(maxKE, 1e-4) << "the tibia should actually move";
+    EXPECT_GT(maxContact, 10.0) << "the condyles should actually hit the plateaus";
+    EXPECT_LT(maxDrift / std::abs(E0), 1e-6) << "drift " << maxDrift << " J of |E0| = " << std::abs(E0) << " J";
+    EXPECT_LT(maxDrift / maxKE, 1e-3) << "drift " << maxDrift << " J, peak kinetic energy " << maxKE << " J";
+}
+
+TEST(KneeModel, RealMriFemurCartilageSettlesUnderCompression) {
+    const std::string mesh = std::string(KNEESIM_REFERENCE_DIR) + "/lenhart2015/lenhart2015-R-femur-cartilage.stl";
+    if (!fs::exists(mesh)) GTEST_SKIP() << "reference mesh not found at " << mesh;
+    // Place the MRI cartilage (its own distal-femur frame, same axes) on this
+    // tibia: the lowest point of each condyle half sits on the plateau height at
+    // full extension (femur y = -0.404), centred over the plateaus in x and z.
+    TriangleMesh raw = loadTriangleMesh(mesh);
+    double yMinLat = 1, yMinMed = 1, xLat = 0, xMed = 0, zLat = 0, zMed = 0;
+    for (const Vec3& v : raw.vertices) {
+        if (v[2] > 0 && v[1] < yMinLat) { yMinLat = v[1]; xLat = v[0]; zLat = v[2]; }
+        if (v[2] < 0 && v[1] < yMinMed) { yMinMed = v[1]; xMed = v[0]; zMed = v[2]; }
+    }
+    ModelSpec spec = prepareLaxitySpec(loadModelSpec(kKnee));
+    spec.muscles.clear();
+    spec.contact.meshFile = mesh;
+    const ContactPlaneSpec& lat = spec.contact.planes[0].name == "lateral" ? spec.contact.planes[0] : spec.contact.planes[1];
+    const ContactPlaneSpec& med = spec.contact.planes[0].name == "medial" ? spec.contact.planes[0] : spec.contact.planes[1];
+    spec.contact.meshTranslation_m = Vec3(0.5 * (lat.origin_m[0] + med.origin_m[0]) - 0.5 * (xLat + xMed),
+                                          -0.404 - std::min(yMinLat, yMinMed) + 0.0002,
+                                          -0.001 + 0.5 * (lat.origin_m[2] + med.origin_m[2]) - 0.5 * (zLat + zMed));
+    LaxityRig rig(spec);
+    const KneeModel& m = rig.model();
+    ASSERT_EQ(m.contact()->getNumTriangles(), 29782);
+    SimTK::State s = m.initialState();
+    rig.load().setLoad(s, Vec3(0, 500, 0), Vec3(0), Vec3(0));  // 500 N pushing the tibia up
+    LaxityOptions o;
+    s.updQ()[m.extensionQ(s)] = 0;
+    EquilibriumResult r = rig.solveEquilibrium(s, o);
+    EXPECT_LT(r.residual, 1.0) << r.message;
+    m.system().realize(s, SimTK::Stage::Dynamics);
+    const CartilageContact& C = *m.contact();
+    double F[2] = {C.getNormalForce(s, 0), C.getNormalForce(s, 1)};
+    double total = F[0] + F[1];
+    // Vertical balance: contact carries the 500 N plus what the taut ligaments pull.
+    EXPECT_GT(total, 500.0);
+    EXPECT_LT(total, 900.0);
+    for (int p = 0; p < 2; ++p) {
+        EXPECT_GT(F[p] / total, 0.15) << C.getPlane(p).name << " carries too little";
+        EXPECT_GT(C.getNumTrianglesInContact(s, p), 50) << C.getPlane(p).name;
+        Vec3 cop = C.getCenterOfPressure(s, p);
+        EXPECT_LT(std::abs(cop[0] - C.getPlane(p).origin_T[0]), 0.024);
+    }
+    std::printf("MRI mesh under 500 N: lateral %.0f N, medial %.0f N, residual %.3g\n", F[0], F[1], r.residual);
+}
+
+TEST(KneeModel, MeshThatIsNotAMeshIsNamed) {
+    fs::path dir = fs::path(KNEESIM_TEST_TMP_DIR) / "badmesh";
+    fs::create_directories(dir);
+    std::ofstream(dir / "femur_cartilage.stl") << "this is not a mesh\n";
+    ModelSpec spec = loadModelSpec(kKnee);
+    spec.contact.meshFile = (dir / "femur_cartilage.stl").string();
+    try {
+        KneeModel m(spec);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("femur_cartilage.stl"), std::string::npos) << e.what();
+    }
+}
