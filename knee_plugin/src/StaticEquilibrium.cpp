@@ -39,10 +39,13 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
         for (int i = 0; i < n; ++i) out[i] = f[int(freeQ[i])];
         return out;
     };
+    auto setFree = [&](const Eigen::VectorXd& q) {
+        for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q[j];
+    };
+    Eigen::VectorXd q(n);
+    for (int j = 0; j < n; ++j) q[j] = s.getQ()[int(freeQ[j])];
     Eigen::VectorXd f = residualAt(s);
     Eigen::MatrixXd J(n, n);
-    double lambda = 1e-6;
-    double fdStep = opt.finiteDifferenceStep;
     for (r.iterations = 0; r.iterations < opt.maxIterations; ++r.iterations) {
         r.residual = f.cwiseAbs().maxCoeff();
         if (!std::isfinite(r.residual)) {
@@ -53,65 +56,61 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
             r.converged = true;
             return r;
         }
-        // Stiffness by forward differences: J = df/dq (negative definite near a
-        // stable equilibrium).
+        // Stiffness by forward differences: J = df/dq; H = -J is the Hessian of
+        // the potential energy for conservative forces.
         for (int j = 0; j < n; ++j) {
-            double& q = s.updQ()[int(freeQ[j])];
-            const double q0 = q;
-            q = q0 + fdStep;
-            J.col(j) = (residualAt(s) - f) / fdStep;
-            q = q0;
+            double& qj = s.updQ()[int(freeQ[j])];
+            const double q0 = qj;
+            qj = q0 + opt.finiteDifferenceStep;
+            J.col(j) = (residualAt(s) - f) / opt.finiteDifferenceStep;
+            qj = q0;
         }
-        // Levenberg-Marquardt step on the residual: Newton's step where the
-        // forces are smooth, bending toward steepest descent of |f|^2 (larger
-        // lambda) where contact and ligament engagement make them kinked.
-        const Eigen::MatrixXd JtJ = J.transpose() * J;
-        const Eigen::VectorXd g = J.transpose() * f;
-        Eigen::VectorXd q0(n);
-        for (int j = 0; j < n; ++j) q0[j] = s.getQ()[int(freeQ[j])];
-        const double norm0 = f.norm();
-        Eigen::VectorXd fNew;
-        bool accepted = false;
-        for (int k = 0; k < 16 && !accepted; ++k) {
-            Eigen::MatrixXd A = JtJ;
-            for (int j = 0; j < n; ++j) A(j, j) += lambda * std::max(JtJ(j, j), 1e-12);
-            Eigen::VectorXd dq = A.ldlt().solve(-g);
-            if (!dq.allFinite()) { lambda *= 10; continue; }
-            // Shorten (keeping the direction) so no coordinate moves more than its limit.
-            double scale = 1.0;
-            for (int j = 0; j < n; ++j) {
-                double lim = j < int(opt.maxStepPerQ.size()) ? opt.maxStepPerQ[j] : opt.maxStep;
-                if (std::abs(dq[j]) * scale > lim) scale = lim / std::abs(dq[j]);
-            }
-            dq *= scale;
-            for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q0[j] + dq[j];
-            fNew = residualAt(s);
-            if (fNew.allFinite() && fNew.norm() < norm0) {
-                accepted = true;
-                lambda = std::max(lambda / 3, 1e-9);
-            } else {
-                lambda *= 4;
+        // Direction: Newton's, H dq = f, if it points along the forces (downhill
+        // in energy); else the forces themselves scaled by the stiffness diagonal.
+        Eigen::VectorXd dq = (-J).colPivHouseholderQr().solve(f);
+        if (!dq.allFinite() || f.dot(dq) <= 0) {
+            dq.resize(n);
+            for (int j = 0; j < n; ++j) dq[j] = f[j] / std::max(std::abs(J(j, j)), 1e-9);
+        }
+        double amax = 1.0;
+        for (int j = 0; j < n; ++j) {
+            double lim = j < int(opt.maxStepPerQ.size()) ? opt.maxStepPerQ[j] : opt.maxStep;
+            if (std::abs(dq[j]) * amax > lim) amax = lim / std::abs(dq[j]);
+        }
+        // Line search for equilibrium along the direction: the force component
+        // along it, g(a) = f(q + a dq) . dq, is positive at a = 0 and vanishes
+        // at the energy minimum on the line. In a flat, stiffening landscape (a
+        // ligament-free neutral zone) Newton's full step overshoots into a wall;
+        // this finds where the wall balances, and never goes uphill.
+        auto g = [&](double a, Eigen::VectorXd& fa) {
+            setFree(q + a * dq);
+            fa = residualAt(s);
+            return fa.dot(dq);
+        };
+        Eigen::VectorXd fHi, fLo = f, fMid;
+        double lo = 0, hi = amax, gLo = f.dot(dq), gHi = g(hi, fHi);
+        double aBest = hi;
+        Eigen::VectorXd fBest = fHi;
+        if (gHi < 0) {
+            // Bracketed: regula falsi (Illinois) on g.
+            for (int k = 0; k < 30; ++k) {
+                double a = (lo * gHi - hi * gLo) / (gHi - gLo);
+                if (!(a > lo && a < hi)) a = 0.5 * (lo + hi);
+                double gm = g(a, fMid);
+                aBest = a;
+                fBest = fMid;
+                if (std::abs(gm) <= 1e-3 * std::abs(f.dot(dq))) break;
+                if (gm > 0) { lo = a; gLo = gm; gHi *= 0.5; }
+                else { hi = a; gHi = gm; gLo *= 0.5; }
             }
         }
-        if (!accepted) {
-            for (int j = 0; j < n; ++j) s.updQ()[int(freeQ[j])] = q0[j];
-            f = residualAt(s);
-            // No decrease in any direction tried: the stiffness from a tiny
-            // difference step is unreliable where many triangles engage and
-            // ligaments go taut (kinks in the force). Retry with a coarser,
-            // smoothing step before giving up.
-            if (fdStep < 1e3 * opt.finiteDifferenceStep) {
-                fdStep *= 10;
-                lambda = 1e-3;
-                continue;
-            }
-            r.residual = f.cwiseAbs().maxCoeff();
-            std::ostringstream msg;
-            msg << "stalled after " << r.iterations << " iterations (residual " << r.residual << ")";
-            r.message = msg.str();
-            return r;
+        q += aBest * dq;
+        setFree(q);
+        f = fBest;
+        if (aBest * dq.cwiseAbs().maxCoeff() < 1e-15) {
+            r.message = "stalled (no progress along the search direction)";
+            break;
         }
-        f = fNew;
     }
     r.residual = f.cwiseAbs().maxCoeff();
     r.converged = r.residual <= opt.forceTolerance;

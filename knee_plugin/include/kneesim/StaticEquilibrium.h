@@ -3,8 +3,10 @@
 // generalized applied forces on them (gravity, ligaments, contact, muscles at
 // their current fiber states, external loads) vanish with all speeds zero.
 // The other coordinates stay where the State has them (e.g. a prescribed
-// flexion angle). Levenberg-Marquardt iteration on the residual with a
-// forward-difference stiffness matrix and a per-step move limit; it is the fast
+// flexion angle). Newton directions from a forward-difference stiffness matrix
+// (the forces' own direction where Newton's would go uphill in energy), each
+// followed by a line search for the point where the force along the direction
+// vanishes, within a per-step move limit; it is the fast
 // alternative to a long damped forward simulation (seed Chapter 3: "the model
 // settled at an equilibrium position").
 #include <simbody/Simbody.h>
