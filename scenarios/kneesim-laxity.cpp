@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     app.add_option("--ap-offset-ml-mm", apOffset_mm, "medial(-)/lateral(+) offset of the AP force point (mm)");
     app.add_option("--passive-max-flexion", opt.passiveMaxFlexion_deg, "passive flexion peak (deg)")->capture_default_str()->check(CLI::Range(1.0, 120.0));
     app.add_option("--tolerance", opt.equilibrium.forceTolerance, "equilibrium tolerance (N or N m)")->capture_default_str();
+    app.add_option("--settle-attempts", opt.settleAttempts, "damped dynamic settles to try where the static solver fails")->capture_default_str()->check(CLI::Range(0, 10));
     app.add_flag("--no-plots", noPlots, "skip the PNG plots");
     CLI11_PARSE(app, argc, argv);
 

@@ -174,8 +174,8 @@ EquilibriumResult LaxityRig::solveEquilibrium(SimTK::State& s, const LaxityOptio
     eo.onConfigurationChange = [&m](SimTK::State& st) { m.equilibrateMuscles(st); };
     eo.maxStepPerQ = m.secondaryKneeMaxSteps();
     EquilibriumResult r = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
-    for (int attempt = 0; attempt < 2 && !r.converged; ++attempt) {
-        settleDynamically(s, 0.5, o);
+    for (int attempt = 0; attempt < o.settleAttempts && !r.converged; ++attempt) {
+        settleDynamically(s, o.settleDuration_s, o);
         r = solveStaticEquilibrium(m.system(), s, m.secondaryKneeQs(s), eo);
     }
     return r;

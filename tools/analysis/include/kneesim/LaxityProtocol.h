@@ -55,6 +55,10 @@ struct LaxityOptions {
     double passiveHalfCycle_s = 2.0;           ///< 0 -> max takes this long, and back
     double passiveReportInterval_s = 0.02;
     double integratorAccuracy = 1e-5;
+    /// Where the quasi-static solver fails: how many damped dynamic settles
+    /// (flexion held) to try before solving again, and how long each is.
+    int settleAttempts = 0;
+    double settleDuration_s = 0.3;
     EquilibriumOptions equilibrium;
 };
 
