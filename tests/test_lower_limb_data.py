@@ -460,6 +460,35 @@ else:
         check("# CONTACT: same as knee.toml" in f.read(), "contact placeholder comment present (knee.toml has no [contact] yet)")
 check(vclose(model.get("gravity_m_per_s2", [0, -9.80665, 0]), [0, -9.80665, 0]), "gravity -9.80665 m/s^2 along -y")
 
+# --- only fields the model-file reader accepts (knee_plugin/src/ModelFile.cpp)
+allowed = {
+    None: {"name", "gravity_m_per_s2", "bodies", "joints", "wrap_spheres", "ligament_defaults", "ligaments",
+           "contact", "wrap_cylinders", "wrap_ellipsoids", "muscles", "note"},
+    "bodies": {"name", "mass_kg", "mass_center_m", "inertia_kg_m2", "note"},
+    "joints": {"name", "type", "parent", "child", "location_in_parent_m", "default_translation_m",
+               "default_coordinate_m", "path_file", "axis", "default_rotations_deg", "coordinate_names", "note"},
+    "wrap_spheres": {"name", "body", "center_m", "radius_m", "note"},
+    "ligaments": {"name", "origin", "insertion", "stiffness_N", "reference_strain", "transition_strain",
+                  "damping_Ns_per_m", "wrap", "note"},
+    "wrap_cylinders": {"name", "body", "rotation_xyz_deg", "translation_m", "radius_m", "quadrant", "note"},
+    "wrap_ellipsoids": {"name", "body", "rotation_xyz_deg", "translation_m", "radii_m", "note"},
+    "muscles": {"name", "max_isometric_force_N", "optimal_fiber_length_m", "tendon_slack_length_m", "pennation_deg",
+                "passive_strain_at_one_norm_force", "passive_shape", "active_shape", "tendon_strain_at_one_norm_force",
+                "activation_time_constant_s", "deactivation_time_constant_s", "max_contraction_velocity_opt_per_s",
+                "max_lengthening_force", "force_velocity_shape", "minimum_activation", "default_activation",
+                "path", "wraps", "note"},
+}
+bad = sorted(set(model) - allowed[None])
+for tab, keys in allowed.items():
+    if tab is None:
+        continue
+    for item in model.get(tab, []):
+        bad += ["%s.%s.%s" % (tab, item.get("name"), k) for k in set(item) - keys]
+for m in muscles:
+    bad += ["muscles.%s.path.%s" % (m["name"], k) for p in m["path"] for k in set(p) - {"body", "point_m"}]
+    bad += ["muscles.%s.wraps.%s" % (m["name"], k) for w in m.get("wraps", []) for k in set(w) - {"surface", "from_point", "to_point"}]
+check(not bad, "only fields the model-file reader accepts", str(bad))
+
 # --- ACL-deficient variant
 check(acld.get("base") == "lower_limb.toml", "ACL-deficient file bases on lower_limb.toml")
 check(sorted(acld.get("remove_ligaments", [])) == ["aACL", "pACL"], "ACL-deficient file removes aACL and pACL")
