@@ -9,6 +9,7 @@
 #include "kneesim/LigamentSet.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/TibiofemoralJoint.h"
+#include "kneesim/ThelenMuscle.h"
 #include "kneesim/TriangleMesh.h"
 
 #include <gtest/gtest.h>
@@ -147,4 +148,24 @@ TEST(KneeModel, MeshThatIsNotAMeshIsNamed) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("femur_cartilage.stl"), std::string::npos) << e.what();
     }
+}
+
+TEST(KneeModel, LowerLimbModelBuildsWithAllMuscles) {
+    // Appendix B: 7 bodies, 44 Thelen muscles, the knee of Chapter 3. Every
+    // muscle path has a finite, positive length and its fibers find static
+    // equilibrium in the default (standing) posture.
+    ModelSpec spec = loadModelSpec(std::string(KNEESIM_MODEL_DIR) + "/lower_limb/lower_limb.toml");
+    KneeModel m(spec);
+    ASSERT_EQ(m.getNumMuscles(), 44);
+    SimTK::State s = m.initialState();
+    m.system().realize(s, SimTK::Stage::Dynamics);
+    for (int i = 0; i < m.getNumMuscles(); ++i) {
+        const ThelenMuscle& mu = m.muscle(i);
+        const double L = mu.getPathLength(s);
+        EXPECT_TRUE(L > 0.02 && L < 1.0) << mu.getParams().name << " path " << L;
+        EXPECT_TRUE(std::isfinite(mu.getTendonForce(s))) << mu.getParams().name;
+    }
+    EXPECT_EQ(m.ligaments()->getNumBundles(), 19);
+    KneeModel acl(loadModelSpec(std::string(KNEESIM_MODEL_DIR) + "/lower_limb/lower_limb_acl_deficient.toml"));
+    EXPECT_EQ(acl.ligaments()->getNumBundles(), 17);
 }

@@ -284,7 +284,9 @@ for key, sw in wraps_seed.items():
     check(vclose(s.get("rotation_xyz_deg", [0, 0, 0]), sw["rotation"], 1e-12), "%s XYZ body rotation %s deg" % (nm, sw["rotation"]))
     check(vclose(s.get("translation_m", []), sw["translation"], 1e-12), "%s translation %s" % (nm, sw["translation"]))
 vc = surfaces.get("vastii_cylinder", {})
-check(vc.get("quadrant") == "+x", "vastii_cylinder quadrant +x (as knee.toml)")
+knee_vc = [c for c in knee.get("wrap_cylinders", []) if c.get("name") == "vastii_cylinder"]
+check(bool(knee_vc) and vc.get("quadrant") == knee_vc[0].get("quadrant"),
+      "vastii_cylinder quadrant as knee.toml's (%s)" % (knee_vc[0].get("quadrant") if knee_vc else "?"))
 
 # --- muscles: Table 25
 muscles = model.get("muscles", [])

@@ -15,7 +15,7 @@ TEST(ThelenCurves, PassiveForceEq11) {
     EXPECT_NEAR(passiveFiberForce(1.6, 0.6, 4), 1.0, 1e-14);
     EXPECT_NEAR(passiveFiberForce(2.0, 1.0, 10), 1.0, 1e-14);  // vastii
     EXPECT_NEAR(passiveFiberForce(1.5, 1.0, 10), (std::exp(5.0) - 1) / (std::exp(10.0) - 1), 1e-15);
-    EXPECT_LT(passiveFiberForce(0.8, 0.6, 4), 0.0);  // Eq 11 as written is negative below 1
+    EXPECT_EQ(passiveFiberForce(0.8, 0.6, 4), 0.0);  // Eq 11 would be negative below 1: a passive element never pushes
 }
 
 TEST(ThelenCurves, ActiveForceLengthEq12) {

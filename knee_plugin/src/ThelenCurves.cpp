@@ -18,6 +18,10 @@ double activationDerivative(double u, double a, double tauAct, double tauDeact,
 }
 
 double passiveFiberForce(double lmNorm, double eps0M, double kPE) {
+    // Eq 11 as written turns negative below the optimal length; a passive
+    // element cannot push, so it is zero there (as in OpenSim's Thelen model).
+    // Continuous at LM = 1, where Eq 11 is zero.
+    if (lmNorm <= 1.0) return 0.0;
     return (std::exp(kPE * (lmNorm - 1.0) / eps0M) - 1.0) / (std::exp(kPE) - 1.0);
 }
 
