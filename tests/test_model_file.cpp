@@ -150,3 +150,14 @@ TEST(ModelFile, SetLigamentParameterValidates) {
     EXPECT_THROW(setLigamentParameter(s, "LCL", "colour", 1, "--set"), InputError);
     EXPECT_THROW(removeLigament(s, "nope", "--remove"), InputError);
 }
+
+TEST(ModelFile, MissingMeshFileIsNamed) {
+    std::string f = variantOfKnee("nomesh", "mesh_file = \"femur_cartilage.stl\"", "mesh_file = \"no_such_mesh.stl\"");
+    expectInputError(f, {"contact.mesh_file", "does not exist"});
+}
+
+TEST(ModelFile, BadContactPlaneIsNamed) {
+    std::string f = variantOfKnee("badplane", "edge_band_m = 0.003\nonset_depth_m = 2.0e-5\n\n[[contact.planes]]\nname = \"medial\"",
+                                  "edge_band_m = 0.5\nonset_depth_m = 2.0e-5\n\n[[contact.planes]]\nname = \"medial\"");
+    expectInputError(f, {"contact.planes.lateral.edge_band_m", "expected a band"});
+}
