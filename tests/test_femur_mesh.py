@@ -144,8 +144,10 @@ def main():
         hc = (cT[mc] - o) @ n
         check("%s: no triangle centroid penetrates > 0.5 mm at extension" % name,
               hc.min() > -5e-4, "min centroid height %.4f mm" % (1e3 * hc.min()))
-        check("%s contact point at tibia y ~ 0 and z ~ +-0.02" % name,
-              abs(cp[1]) < 5e-4 and 0.015 < cp[2] * side < 0.027,
+        # Plateaus at y_T = -0.020 (see PLATEAU_Y_T in the generator: the tibia
+        # origin is inside the condyles, the joint surfaces 20 mm below it).
+        check("%s contact point at tibia y ~ -0.020 and z ~ +-0.02" % name,
+              abs(cp[1] + 0.020) < 5e-4 and 0.015 < cp[2] * side < 0.027,
               "contact (%.4f, %.4f, %.4f) m tibia frame" % tuple(cp))
         d = cp - o
         lat_in = np.cross(a, n)

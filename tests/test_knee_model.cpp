@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -55,16 +56,30 @@ TEST(KneeModel, AclDeficientVariantIsData) {
 }
 
 TEST(KneeModel, DropTestConservesEnergyWithDampingOff) {
-    // Femur fixed, tibia and patella free under gravity, no muscles, ligament
-    // damping 0, contact undamped (the seed's): every force is conservative, so
-    // kinetic + gravitational + ligament + contact energy must stay constant.
+    // Femur fixed, tibia and patella free, no muscles, ligament damping 0,
+    // contact undamped (the seed's): every force is conservative, so kinetic +
+    // gravitational + ligament + contact energy must stay constant. The tibia
+    // hangs from the ligaments; it is released pressed 1 mm into the condyles,
+    // slightly flexed and rotated, and bounces and swings.
+    // The patella is left out: without the quadriceps nothing holds it on its
+    // path, and it would slide off the end of the designed groove.
     ModelSpec spec = loadModelSpec(kKnee);
     spec.muscles.clear();
+    auto isPatellar = [](const std::string& n) { return n.find("patlig") != std::string::npos; };
+    spec.ligaments.erase(std::remove_if(spec.ligaments.begin(), spec.ligaments.end(),
+                                        [&](const LigamentSpec& l) { return isPatellar(l.name); }),
+                         spec.ligaments.end());
+    spec.joints.erase(std::remove_if(spec.joints.begin(), spec.joints.end(),
+                                     [](const JointSpec& j) { return j.child == "patella"; }),
+                      spec.joints.end());
+    spec.bodies.erase(std::remove_if(spec.bodies.begin(), spec.bodies.end(),
+                                     [](const BodySpec& b) { return b.name == "patella"; }),
+                      spec.bodies.end());
     for (auto& l : spec.ligaments) l.damping_Ns_per_m = 0;
     KneeModel m(spec);
     SimTK::State s = m.initialState();
     TibiofemoralCoordinates c = TibiofemoralJoint::getCoordinates(s, m.tibiofemoral());
-    c.translation_m[1] += 0.001;  // released 1 mm above, slightly flexed and rotated
+    c.translation_m[1] += 0.001;
     c.flexion_rad = 0.05;
     c.internalRotation_rad = 0.02;
     TibiofemoralJoint::setCoordinates(s, m.tibiofemoral(), c);
@@ -96,7 +111,8 @@ TEST(KneeModel, RealMriFemurCartilageSettlesUnderCompression) {
     if (!fs::exists(mesh)) GTEST_SKIP() << "reference mesh not found at " << mesh;
     // Place the MRI cartilage (its own distal-femur frame, same axes) on this
     // tibia: the lowest point of each condyle half sits on the plateau height at
-    // full extension (femur y = -0.404), centred over the plateaus in x and z.
+    // full extension (plateaus 20 mm below the tibia origin: femur y = -0.424),
+    // centred over the plateaus in x and z.
     TriangleMesh raw = loadTriangleMesh(mesh);
     double yMinLat = 1, yMinMed = 1, xLat = 0, xMed = 0, zLat = 0, zMed = 0;
     for (const Vec3& v : raw.vertices) {
@@ -109,7 +125,7 @@ TEST(KneeModel, RealMriFemurCartilageSettlesUnderCompression) {
     const ContactPlaneSpec& lat = spec.contact.planes[0].name == "lateral" ? spec.contact.planes[0] : spec.contact.planes[1];
     const ContactPlaneSpec& med = spec.contact.planes[0].name == "medial" ? spec.contact.planes[0] : spec.contact.planes[1];
     spec.contact.meshTranslation_m = Vec3(0.5 * (lat.origin_m[0] + med.origin_m[0]) - 0.5 * (xLat + xMed),
-                                          -0.404 - std::min(yMinLat, yMinMed) + 0.0002,
+                                          -0.424 - std::min(yMinLat, yMinMed) + 0.0002,
                                           -0.001 + 0.5 * (lat.origin_m[2] + med.origin_m[2]) - 0.5 * (zLat + zMed));
     LaxityRig rig(spec);
     const KneeModel& m = rig.model();

@@ -58,12 +58,13 @@ TEST(LaxityProtocol, CruciatesArePrimaryAnteroposteriorRestraints) {
 
 TEST(LaxityProtocol, LoadDisplacementCurvesAreMonotonicAndStiffen) {
     LaxityOptions o;
-    for (LaxityTest t : {LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal, LaxityTest::VarusValgus}) {
-        LoadCurve c = intactRig().runLoadTest(t, 30, o);
+    for (LaxityTest t : {LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal, LaxityTest::VarusValgus})
+    for (double angle : {15.0, 45.0}) {
+        LoadCurve c = intactRig().runLoadTest(t, angle, o);
         ASSERT_TRUE(c.ok) << laxityTestName(t) << ": " << c.failure;
         ASSERT_EQ(c.steps.size(), 2u * o.loadSteps + 1);
         for (size_t i = 1; i < c.steps.size(); ++i)
-            EXPECT_GT(c.steps[i].displacement, c.steps[i - 1].displacement) << laxityTestName(t) << " step " << i;
+            EXPECT_GT(c.steps[i].displacement, c.steps[i - 1].displacement) << laxityTestName(t) << " " << angle << " deg, step " << i;
         // Toe region: the first load step moves the tibia more than the last.
         const size_t z = o.loadSteps, n = c.steps.size() - 1;
         double firstPos = c.steps[z + 1].displacement - c.steps[z].displacement;

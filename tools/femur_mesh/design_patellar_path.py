@@ -35,10 +35,10 @@ import generate_femur_cartilage as gfc  # noqa: E402
 
 H = 0.011                      # patellar half-thickness (m)
 Y_EXT = -0.366                 # patella origin y at full extension (m, femur frame)
-Y_TOP = -0.358                 # first row: 8 mm above extension (quadriceps pull)
+Y_TOP = -0.362                 # first row: 4 mm above extension (quadriceps pull)
 DY = 0.002                     # row spacing in ty (m)
-THETA_MAX_DEG = 130.0          # rows cover every ty the tendon map reaches up to here
-Y_MARGIN = 0.006               # ... and this much lower (m)
+THETA_MAX_DEG = 110.0          # rows cover every ty the tendon map reaches up to here
+Y_MARGIN = 0.004               # ... and this much lower (m)
 PAT_TENDON_P = np.array([0.0021, 0.0015, 0.0001])    # patella frame
 PAT_TENDON_T = np.array([0.0282, -0.0579, 0.0057])   # tibia frame
 Z_PATELLA = 0.0                # patella origin z (femur frame)
@@ -62,17 +62,44 @@ def groove_table():
     return _TABLE
 
 
+def _circle_above_top():
+    """Above the trochlea's proximal end the groove continues as the circle of
+    its top curvature (same centre and radius, phi > PHI_TOP), so the path,
+    its tilt and their derivatives run on smoothly; at full extension the
+    patella rests proximal to the cartilage, as in a real knee."""
+    t = groove_table()
+    k = len(t[0]) - 1
+    dphi = math.radians(t[0][k] - t[0][k - 1])
+    # groove radius of curvature at the top from the last two points
+    ds = math.hypot(t[3][k] - t[3][k - 1], t[4][k] - t[4][k - 1])
+    R = ds / dphi
+    psi = math.radians(t[0][k])
+    cx, cy = t[3][k] - R * math.cos(psi), t[4][k] - R * math.sin(psi)
+    return cx, cy, R
+
+
 def groove_offset(phi_deg):
     """Patella origin (x, y) and groove point (x, y), femur frame, at normal angle phi."""
     t = groove_table()
-    return tuple(np.interp(phi_deg, t[0], c) for c in t[1:])
+    if phi_deg <= t[0][-1]:
+        return tuple(np.interp(phi_deg, t[0], c) for c in t[1:])
+    cx, cy, R = _circle_above_top()
+    psi = math.radians(phi_deg)
+    gx, gy = cx + R * math.cos(psi), cy + R * math.sin(psi)
+    return gx + H * math.cos(psi), gy + H * math.sin(psi), gx, gy
 
 
 def phi_of_y(y):
     """Normal angle at which the patella origin is at height y (p_y increases with phi)."""
     t = groove_table()
     assert np.all(np.diff(t[2]) > 0)
-    return float(np.interp(y, t[2], t[0]))
+    if y <= t[2][-1]:
+        return float(np.interp(y, t[2], t[0]))
+    cx, cy, R = _circle_above_top()
+    s = (y - cy) / (R + H)
+    if s >= 1:
+        raise SystemExit("patella height %.4f m is above the groove's continuation" % y)
+    return math.degrees(math.asin(s))
 
 
 def rotz(a):

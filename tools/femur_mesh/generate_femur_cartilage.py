@@ -27,10 +27,18 @@ import struct
 import numpy as np
 
 # ---------------------------------------------------------------- frames ---
+# Plateau height in the tibia frame. The tibia origin sits "at the midpoint of
+# the femoral condyles" (seed Chapter 3), i.e. inside them, not on their distal
+# surface: the seed's own data put the joint surfaces about 20 mm below it (the
+# ACL tibial insertions at y_T = -0.0215, the PCL, PFL and capsule femoral
+# attachments down to femur y = -0.413, the vastii wrap cylinder of radius
+# 0.025 centred at femur y = -0.403). So the plateaus are at y_T = -0.020 and
+# the distal condyles touch them there (femur y = -0.424 at full extension).
+PLATEAU_Y_T = -0.020
 # Local design frame L: femur-frame axes, origin at the knee centre
-# O_L = (0, -0.381, -0.001) m in the femur frame: 23 mm above the distal
+# O_L = (0, -0.401, -0.001) m in the femur frame: 23 mm above the distal
 # condyles, in the tibia-origin sagittal plane (tibia origin at z = -0.001).
-O_L = np.array([0.0, -0.381, -0.001])
+O_L = np.array([0.0, -0.401, -0.001])
 TIBIA_ORIGIN_F = np.array([0.0, -0.404, -0.001])
 
 # --------------------------------------------------------- medio-lateral ---
@@ -239,7 +247,7 @@ def support_points(V, frames):
 
 
 def place(frames):
-    """Shift each condyle vertically so it touches its plateau at y_T = 0."""
+    """Shift each condyle vertically so it touches its plateau at y_T = PLATEAU_Y_T."""
     V, T, origins, dy = place_offsets(frames)
     return V, T, origins
 
@@ -253,7 +261,7 @@ def place_offsets(frames):
         origins = {}
         for name in sp:
             n, _ = frames[name]
-            o = np.array([round(sp[name][0], 4), 0.0, round(sp[name][2], 4)])
+            o = np.array([round(sp[name][0], 4), PLATEAU_Y_T, round(sp[name][2], 4)])
             d = (sp[name] - o) @ n           # signed distance of deepest vertex
             dy[name] -= d / n[1]
             origins[name] = o
@@ -340,9 +348,9 @@ def write_plateaus(path, origins, frames):
         "# Lateral plateau '2 deg laterally' = lower laterally: normal tilts laterally (+z);",
         "# medial plateau '2 deg medially' = lower medially: normal tilts medially (-z).",
         "# Origins: under each condyle's contact point at full extension (the femur vertex",
-        "# deepest along -normal, x and z rounded to 0.1 mm), at y_T = 0 (0.404 m below",
-        "# the femoral head centre): both condyles touch their plane with zero penetration",
-        "# and the tibia is not abducted.",
+        "# deepest along -normal, x and z rounded to 0.1 mm), at y_T = %.3f (the tibia" % PLATEAU_Y_T,
+        "# origin is inside the condyles, 0.404 m below the femoral head centre): both",
+        "# condyles touch their plane with zero penetration and the tibia is not abducted.",
         "",
     ]
     for name, post, side in (("lateral", LAT_POST_SLOPE, LAT_SIDE_SLOPE),
