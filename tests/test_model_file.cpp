@@ -161,3 +161,8 @@ TEST(ModelFile, BadContactPlaneIsNamed) {
                                   "edge_band_m = 0.5\nonset_depth_m = 2.0e-5\n\n[[contact.planes]]\nname = \"medial\"");
     expectInputError(f, {"contact.planes.lateral.edge_band_m", "expected a band"});
 }
+
+TEST(ModelFile, NonFiniteNumbersAreRejected) {
+    std::string f = variantOfKnee("nan", "mass_center_m = [0.0, -0.172, 0.0]", "mass_center_m = [nan, -0.172, 0.0]");
+    expectInputError(f, {"bodies.tibia.mass_center_m", "finite"});
+}

@@ -3,6 +3,7 @@
 
 #include "TomlFields.h"
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -183,6 +184,7 @@ void readContact(const FieldTable& top, ModelSpec& spec) {
         p.normal = t.reqVec3("normal");
         if (p.normal.norm() < 1e-9) t.fail("normal", "expected a non-zero vector");
         p.anteriorAxis = t.optVec3("anterior_axis").value_or(SimTK::Vec3(1, 0, 0));
+        if (p.anteriorAxis.norm() < 1e-9) t.fail("anterior_axis", "expected a non-zero vector");
         if ((p.anteriorAxis % p.normal).norm() < 1e-6 * p.anteriorAxis.norm() * p.normal.norm())
             t.fail("anterior_axis", "expected an axis not parallel to the normal");
         p.halfLengthAP_m = t.reqPositive("half_length_ap_m");
@@ -278,8 +280,16 @@ void readMuscles(const FieldTable& top, ModelSpec& spec) {
             w.allowOnly({"surface", "from_point", "to_point"});
             MuscleWrapSpec ws;
             ws.surface = w.reqString("surface");
-            ws.fromPoint = int(w.number("from_point", 0));
-            ws.toPoint = int(w.number("to_point", -1));
+            auto pointIndex = [&](const char* key, int dflt) {
+                const toml::node* n = w.raw().get(key);
+                if (!n) return dflt;
+                if (!n->is_integer()) w.fail(key, "expected a whole path point index");
+                int64_t v = *n->value<int64_t>();
+                if (v < -1 || v > 10000) w.fail(key, "expected -1 or a path point index");
+                return int(v);
+            };
+            ws.fromPoint = pointIndex("from_point", 0);
+            ws.toPoint = pointIndex("to_point", -1);
             int n = int(m.path.size());
             if (ws.fromPoint < 0 || ws.fromPoint >= n) w.fail("from_point", "expected a path point index in [0, " + std::to_string(n - 1) + "]");
             if (ws.toPoint != -1 && (ws.toPoint <= ws.fromPoint || ws.toPoint >= n))

@@ -116,7 +116,7 @@ EquilibriumResult solveStaticEquilibrium(const SimTK::MultibodySystem& system, S
     r.converged = r.residual <= opt.forceTolerance;
     std::ostringstream msg;
     msg << "no equilibrium after " << r.iterations << " iterations (residual " << r.residual << ")";
-    if (!r.converged) r.message = msg.str();
+    if (!r.converged && r.message.empty()) r.message = msg.str();
     return r;
 }
 

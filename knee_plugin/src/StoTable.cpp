@@ -58,7 +58,7 @@ void StoTable::write(const std::string& path) const {
     o << '\n';
     char buf[32];
     for (size_t r = 0; r < times_.size(); ++r) {
-        std::snprintf(buf, sizeof buf, "%.8g", times_[r]);
+        std::snprintf(buf, sizeof buf, "%.12g", times_[r]);
         o << buf;
         for (double v : rows_[r]) {
             std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -112,7 +112,8 @@ StoTable readStoFile(const std::string& path) {
             throw InputError(path, "line " + std::to_string(lineNo),
                              "expected " + std::to_string(labels.size()) + " values, found " + std::to_string(row.size()));
         for (double v : row)
-            if (std::isnan(v)) throw InputError(path, "line " + std::to_string(lineNo), "NaN in the data");
+            if (!std::isfinite(v))
+                throw InputError(path, "line " + std::to_string(lineNo), "a value that is not a finite number (NaN or infinite)");
         t.appendRow(row[0], std::vector<double>(row.begin() + 1, row.end()));
     }
     if (t.numRows() == 0) throw InputError(path, "", "no data rows");

@@ -116,6 +116,7 @@ public:
             if (!(e.is_floating_point() || e.is_integer()))
                 fail(key, "expected an array of 3 numbers (element " + std::to_string(i) + " is not a number)");
             v[i] = *e.value<double>();
+            if (!std::isfinite(v[i])) fail(key, "expected an array of 3 finite numbers");
         }
         return v;
     }

@@ -210,7 +210,7 @@ EquilibriumResult LaxityRig::solveNeutral(SimTK::State& s, double flexion_deg, c
 LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const LaxityOptions& o) const {
     const KneeModel& m = *model_;
     const double th = flexion_deg / kDeg;
-    const LoadAxes axes = axesFor(test, th);
+    const LoadAxes axesF = axesFor(test, th);  // femur frame
     const double peak = peakFor(test, o);
     const SimTK::Vec3 point_T = o.apApplicationPoint_T + SimTK::Vec3(0, 0, o.apApplicationOffsetML_m);
     const SimTK::MobilizedBody& tibia = m.body("tibia");
@@ -229,6 +229,9 @@ LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const Laxi
     }
     curve.neutral = TibiofemoralJoint::getCoordinates(s, m.tibiofemoral());
     m.system().realize(s, SimTK::Stage::Position);
+    // Readouts are in Ground: express the femur-frame load axis there (the femur
+    // is fixed in the rig, so this rotation is constant).
+    const LoadAxes axes{m.body("femur").getBodyRotation(s) * axesF.direction, axesF.isTorque};
     const double neutralPoint = ~axes.direction * tibia.findStationLocationInGround(s, point_T);
 
     EquilibriumOptions eo = o.equilibrium;
@@ -275,7 +278,7 @@ LoadCurve LaxityRig::runLoadTest(LaxityTest test, double flexion_deg, const Laxi
         SimTK::State sd = s;
         for (int k = 1; k <= o.loadSteps; ++k) {
             double load = dir * peak * k / o.loadSteps;
-            SimTK::Vec3 v = load * axes.direction;
+            SimTK::Vec3 v = load * axesF.direction;  // BodyLoad takes femur-frame vectors
             load_->setLoad(sd, axes.isTorque ? SimTK::Vec3(0) : v, point_T, axes.isTorque ? v : SimTK::Vec3(0));
             EquilibriumResult r = solveEquilibrium(sd, o);
             if (!r.converged)  // keep the step (flagged) and go on from it
