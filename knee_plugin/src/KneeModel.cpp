@@ -3,6 +3,7 @@
 #include "kneesim/BodyLoad.h"
 #include "kneesim/CartilageContact.h"
 #include "kneesim/InputError.h"
+#include "kneesim/KinematicKnee.h"
 #include "kneesim/LigamentSet.h"
 #include "kneesim/PatellofemoralJoint.h"
 #include "kneesim/ThelenMuscle.h"
@@ -88,6 +89,9 @@ KneeModel::KneeModel(const ModelSpec& spec)
                                      "the tibiofemoral joint is defined at the femur origin (seed Chapter 3); "
                                      "put the offset in default_translation_m");
                 mob = tibiofemoral_;
+            } else if (j.type == "kinematic_tibiofemoral") {
+                kinematicKnee_ = KinematicKnee::create(parent, child, loadKinematicKneeTable(j.couplingFile));
+                mob = kinematicKnee_;
             } else if (j.type == "patellofemoral_path") {
                 PatellarPath path = loadPatellarPath(j.pathFile);
                 patellaTy0_m_ = j.defaultPathCoordinate_m;
@@ -101,6 +105,12 @@ KneeModel::KneeModel(const ModelSpec& spec)
     }
 
     auto index = [&](const std::string& name) { return body(name).getMobilizedBodyIndex(); };
+
+    if (hasKinematicKnee() && hasPatellofemoralJoint())
+        for (const auto& j : spec_.joints)
+            if (j.type == "kinematic_tibiofemoral")
+                KinematicKnee::couplePatella(matter_, kinematicKnee_, patellofemoral_,
+                                             loadKinematicKneeTable(j.couplingFile), patellaTy0_m_);
 
     if (!spec_.ligaments.empty()) {
         std::vector<WrapSphere> spheres;
@@ -227,6 +237,7 @@ void KneeModel::addCoordinateDamper(const SimTK::MobilizedBody& b, int mobilizer
 }
 
 SimTK::QIndex KneeModel::extensionQ(const SimTK::State& s) const {
+    if (hasKinematicKnee()) return kinematicKnee_.getFirstQIndex(s);
     return SimTK::QIndex(tibiofemoral_.getFirstQIndex(s) + TibiofemoralJoint::Extension);
 }
 
@@ -236,7 +247,7 @@ std::vector<double> KneeModel::secondaryKneeMaxSteps() const {
         for (int i = 0; i < 6; ++i)
             if (i != TibiofemoralJoint::Extension)
                 m.push_back(i == TibiofemoralJoint::Adduction || i == TibiofemoralJoint::InternalRotation ? 0.05 : 0.002);
-    if (hasPatellofemoralJoint()) m.push_back(0.002);
+    if (hasPatellofemoralJoint() && !hasKinematicKnee()) m.push_back(0.002);
     return m;
 }
 
@@ -247,7 +258,7 @@ std::vector<SimTK::QIndex> KneeModel::secondaryKneeQs(const SimTK::State& s) con
         for (int i = 0; i < 6; ++i)
             if (i != TibiofemoralJoint::Extension) q.push_back(SimTK::QIndex(first + i));
     }
-    if (hasPatellofemoralJoint()) q.push_back(patellofemoral_.getFirstQIndex(s));
+    if (hasPatellofemoralJoint() && !hasKinematicKnee()) q.push_back(patellofemoral_.getFirstQIndex(s));
     return q;
 }
 
@@ -277,6 +288,10 @@ SimTK::State KneeModel::initialState() const {
     for (size_t i = 0; i < muscles_.size(); ++i) {
         muscles_[i]->setActivation(s, spec_.muscles[i].defaultActivation);
         muscles_[i]->setExcitation(s, spec_.muscles[i].defaultActivation);
+    }
+    if (hasKinematicKnee()) {  // the patella coupling holds at q = 0 only if the table says ty0
+        system_.realize(s, SimTK::Stage::Position);
+        system_.project(s, 1e-10);
     }
     equilibrateMuscles(s);
     system_.realize(s, SimTK::Stage::Position);

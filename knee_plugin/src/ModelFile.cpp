@@ -54,7 +54,7 @@ void readJoints(const FieldTable& top, ModelSpec& spec) {
         FieldTable t = raw.renamed("joints." + j.name);
         t.allowOnly({"name", "type", "parent", "child", "location_in_parent_m",
                      "default_translation_m", "default_coordinate_m", "path_file", "axis",
-                     "default_rotations_deg", "coordinate_names", "note"});
+                     "default_rotations_deg", "coordinate_names", "coupling_file", "note"});
         j.type = t.reqString("type");
         j.parent = t.reqString("parent");
         j.child = t.reqString("child");
@@ -78,6 +78,10 @@ void readJoints(const FieldTable& top, ModelSpec& spec) {
             if (j.axis.norm() < 1e-9) t.fail("axis", "expected a non-zero axis");
         } else if (j.type == "tibiofemoral_6dof") {
             j.defaultTranslation_m = t.reqVec3("default_translation_m");
+        } else if (j.type == "kinematic_tibiofemoral") {
+            j.couplingFile = resolvePath(t.file(), t.reqString("coupling_file"));
+            if (!fs::exists(j.couplingFile))
+                t.fail("coupling_file", "file '" + j.couplingFile + "' does not exist");
         } else if (j.type == "patellofemoral_path") {
             j.defaultPathCoordinate_m = t.reqNumber("default_coordinate_m");
             j.pathFile = resolvePath(t.file(), t.reqString("path_file"));
@@ -85,8 +89,8 @@ void readJoints(const FieldTable& top, ModelSpec& spec) {
                 t.fail("path_file", "file '" + j.pathFile + "' does not exist");
         } else {
             t.fail("type", "unknown joint type '" + j.type +
-                               "' (expected weld, bushing_312, gimbal_312, pin, tibiofemoral_6dof or "
-                               "patellofemoral_path)");
+                               "' (expected weld, bushing_312, gimbal_312, pin, tibiofemoral_6dof, "
+                               "kinematic_tibiofemoral or patellofemoral_path)");
         }
         spec.joints.push_back(j);
     }
@@ -367,13 +371,45 @@ ModelSpec loadRecursive(const std::string& path, int depth) {
     FieldTable top(root, path, "");
     ModelSpec spec;
     if (auto base = top.optString("base")) {
-        top.allowOnly({"base", "name", "remove_ligaments", "ligament_overrides", "note"});
+        top.allowOnly({"base", "name", "remove_ligaments", "remove_all_ligaments", "remove_contact",
+                       "ligament_overrides", "joint_overrides", "note"});
         spec = loadRecursive(resolvePath(path, *base), depth + 1);
         if (auto n = top.optString("name")) spec.name = *n;
         for (const std::string& b : top.optStringList("remove_ligaments")) {
             if (!spec.findLigament(b))
                 top.fail("remove_ligaments", "unknown ligament bundle '" + b + "'");
             removeLigament(spec, b, path);
+        }
+        if (top.has("remove_all_ligaments")) {
+            const toml::node* n = top.raw().get("remove_all_ligaments");
+            if (!n->is_boolean()) top.fail("remove_all_ligaments", "expected true or false");
+            if (*n->value<bool>()) spec.ligaments.clear();
+        }
+        if (top.has("remove_contact")) {
+            const toml::node* n = top.raw().get("remove_contact");
+            if (!n->is_boolean()) top.fail("remove_contact", "expected true or false");
+            if (*n->value<bool>()) spec.contact = ContactSpec();
+        }
+        if (auto jo = top.optTable("joint_overrides")) {
+            // Replace a joint's type (e.g. the 6-dof knee by the kinematic knee).
+            for (auto&& [k, node] : jo->raw()) {
+                std::string name(k.str());
+                JointSpec* j = nullptr;
+                for (auto& x : spec.joints) if (x.name == name) j = &x;
+                if (!j) jo->fail(name, "unknown joint '" + name + "'");
+                if (!node.is_table()) jo->fail(name, "expected a table of fields");
+                FieldTable t(*node.as_table(), path, "joint_overrides." + name);
+                t.allowOnly({"type", "coupling_file"});
+                j->type = t.reqString("type");
+                j->sourceFile = path;
+                if (j->type == "kinematic_tibiofemoral") {
+                    j->couplingFile = resolvePath(path, t.reqString("coupling_file"));
+                    if (!fs::exists(j->couplingFile))
+                        t.fail("coupling_file", "file '" + j->couplingFile + "' does not exist");
+                } else if (j->type != "tibiofemoral_6dof") {
+                    t.fail("type", "a knee can be overridden as tibiofemoral_6dof or kinematic_tibiofemoral");
+                }
+            }
         }
         if (auto ov = top.optTable("ligament_overrides")) {
             for (auto&& [k, node] : ov->raw()) {

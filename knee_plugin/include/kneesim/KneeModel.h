@@ -45,7 +45,11 @@ public:
     const SimTK::MobilizedBody& body(const std::string& name) const;
     bool hasBody(const std::string& name) const { return bodies_.count(name) != 0; }
 
+    /// The 6-dof knee (false for the kinematic knee).
     bool hasTibiofemoralJoint() const { return tibiofemoral_.isInSubsystem(); }
+    /// The 1-dof kinematic knee, if the model uses it.
+    bool hasKinematicKnee() const { return kinematicKnee_.isInSubsystem(); }
+    const SimTK::MobilizedBody::FunctionBased& kinematicKnee() const { return kinematicKnee_; }
     const SimTK::MobilizedBody::Bushing& tibiofemoral() const { return tibiofemoral_; }
     bool hasPatellofemoralJoint() const { return patellofemoral_.isInSubsystem(); }
     const SimTK::MobilizedBody::FunctionBased& patellofemoral() const { return patellofemoral_; }
@@ -86,7 +90,8 @@ public:
     /// Step limits for an equilibrium solve over secondaryKneeQs(): 0.05 rad for
     /// rotations, 2 mm for translations.
     std::vector<double> secondaryKneeMaxSteps() const;
-    /// q index of the tibiofemoral extension coordinate (flexion = -q).
+    /// q index of the tibiofemoral extension coordinate (flexion = -q), for the
+    /// 6-dof and the kinematic knee alike.
     SimTK::QIndex extensionQ(const SimTK::State& s) const;
 
 private:
@@ -97,6 +102,7 @@ private:
     std::map<std::string, SimTK::MobilizedBody> bodies_;
     SimTK::MobilizedBody::Bushing tibiofemoral_;
     SimTK::MobilizedBody::FunctionBased patellofemoral_;
+    SimTK::MobilizedBody::FunctionBased kinematicKnee_;
     double patellaTy0_m_ = 0;
     std::unique_ptr<LigamentSet> ligaments_;
     std::unique_ptr<CartilageContact> contact_;

@@ -33,6 +33,8 @@ struct BodySpec {
 ///    +y internal rotation (seed Chapter 3, "Generalized Coordinates").
 ///  - "patellofemoral_path": 1 dof, the child origin's y in the parent frame;
 ///    x translation and z rotation follow splines of it (seed Figure 10).
+///  - "kinematic_tibiofemoral": 1 dof (flexion); the other five tibiofemoral
+///    coordinates and the patella follow spline tables of flexion (KinematicKnee).
 ///  - "bushing_312": 6 dof, translations then a body-fixed 3-1-2 rotation
 ///    (pelvis to ground, Appendix B); "gimbal_312": the 3-1-2 rotations only
 ///    (hip); "pin": 1 rotation about `axis` (ankle, subtalar, MTP).
@@ -49,6 +51,7 @@ struct JointSpec {
     SimTK::Vec3 defaultTranslation_m{0};  ///< tibiofemoral: reference translation
     double defaultPathCoordinate_m = 0;   ///< patellofemoral: y at full extension
     std::string pathFile;                 ///< patellofemoral: CSV ty_m,tx_m,rz_rad
+    std::string couplingFile;             ///< kinematic_tibiofemoral: CSV of coordinates vs flexion
     std::string sourceFile;               ///< where this joint was declared
 };
 

@@ -1,0 +1,63 @@
+// kneesim-passive-envelope: the quasi-static passive flexion path of a 6-dof
+// knee model (each angle the zero-load equilibrium of the secondary coordinates
+// and the patella, laxity-rig conditions), written as the spline table a
+// kinematic knee reads (KinematicKnee.h):
+//   kneesim-passive-envelope --out models/lower_limb/kinematic_knee.csv --max-flexion 90 --step 5
+#include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+#include "kneesim/LaxityProtocol.h"
+#include "kneesim/ModelFile.h"
+#include "kneesim/StoTable.h"
+#include "kneesim/TibiofemoralJoint.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <sstream>
+
+using namespace kneesim;
+
+int main(int argc, char** argv) {
+    CLI::App app{"kneesim-passive-envelope: quasi-static passive flexion path as a kinematic-knee table"};
+    std::string modelFile = defaultModelDirectory() + "/knee/knee.toml", out = "kinematic_knee.csv";
+    double maxFlexion = 90, step = 5;
+    app.add_option("--model", modelFile, "6-dof knee model file")->capture_default_str();
+    app.add_option("--out", out, "CSV to write")->capture_default_str();
+    app.add_option("--max-flexion", maxFlexion, "deg")->capture_default_str()->check(CLI::Range(5.0, 120.0));
+    app.add_option("--step", step, "deg")->capture_default_str()->check(CLI::Range(0.5, 30.0));
+    CLI11_PARSE(app, argc, argv);
+    try {
+        LaxityRig rig(prepareLaxitySpec(loadModelSpec(modelFile)));
+        const KneeModel& m = rig.model();
+        SimTK::State s = m.initialState();
+        LaxityOptions o;
+        std::ostringstream csv;
+        csv << "# Quasi-static passive flexion envelope of " << modelFile << "\n"
+            << "# (kneesim-passive-envelope: zero-load equilibrium of the secondary coordinates and\n"
+            << "# the patella at each flexion; gravity off, ITB removed, vastii passive).\n"
+            << "knee_flexion_rad,knee_adduction_rad,knee_internal_rotation_rad,knee_tx_m,knee_ty_m,knee_tz_m,patella_ty_m\n";
+        int failed = 0;
+        for (double a = 0; a <= maxFlexion + 1e-9; a += step) {
+            EquilibriumResult r = rig.solveNeutral(s, a, o);
+            if (!r.converged) {
+                ++failed;
+                std::fprintf(stderr, "warning: %g deg: %s\n", a, r.message.c_str());
+            }
+            TibiofemoralCoordinates c = TibiofemoralJoint::getCoordinates(s, m.tibiofemoral());
+            char row[256];
+            std::snprintf(row, sizeof row, "%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f\n", c.flexion_rad, c.adduction_rad,
+                          c.internalRotation_rad, c.translation_m[0], c.translation_m[1], c.translation_m[2],
+                          m.patellaTy(s));
+            csv << row;
+        }
+        writeTextFileAtomically(out, csv.str());
+        std::printf("wrote %s (%d angles without equilibrium)\n", out.c_str(), failed);
+        return 0;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 1;
+    }
+}
