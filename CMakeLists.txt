@@ -38,6 +38,7 @@ option(KNEESIM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 set(KNEESIM_INSTALL_MODELDIR "${CMAKE_INSTALL_DATADIR}/kneesim/models")
 
 add_subdirectory(knee_plugin)
+add_subdirectory(cmc)
 add_subdirectory(tools)
 add_subdirectory(scenarios)
 

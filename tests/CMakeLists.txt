@@ -9,7 +9,7 @@ find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(TEST_SOURCES)
 add_executable(kneesim_tests ${TEST_SOURCES})
-target_link_libraries(kneesim_tests PRIVATE knee_plugin analysis GTest::gtest_main)
+target_link_libraries(kneesim_tests PRIVATE knee_plugin analysis cmc GTest::gtest_main)
 target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
   KNEESIM_REFERENCE_DIR="${KNEESIM_REFERENCE_DIR}"
@@ -33,7 +33,7 @@ if(KNEESIM_BUILD_BENCHMARKS)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
   if(BENCH_SOURCES)
     add_executable(kneesim_bench ${BENCH_SOURCES})
-    target_link_libraries(kneesim_bench PRIVATE knee_plugin analysis benchmark::benchmark_main)
+    target_link_libraries(kneesim_bench PRIVATE knee_plugin analysis cmc benchmark::benchmark_main)
     target_compile_definitions(kneesim_bench PRIVATE
       KNEESIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
       KNEESIM_REFERENCE_DIR="${KNEESIM_REFERENCE_DIR}")

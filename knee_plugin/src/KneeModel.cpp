@@ -236,6 +236,52 @@ void KneeModel::addCoordinateDamper(const SimTK::MobilizedBody& b, int mobilizer
     system_.realizeTopology();
 }
 
+void KneeModel::holdMobilizer(const std::string& bodyName) {
+    SimTK::MobilizedBody& b = bodies_.at(bodyName);
+    SimTK::State probe = system_.getDefaultState();
+    const int nu = b.getNumU(probe);
+    for (int u = 0; u < nu; ++u) SimTK::Constraint::ConstantSpeed(b, SimTK::MobilizerUIndex(u), 0.0);
+    system_.realizeTopology();
+}
+
+bool KneeModel::addKinematicKneeConstraints() {
+    if (!hasTibiofemoralJoint()) return false;
+    // Rod length from the reference configuration (the tendon's reference
+    // length); only its acceleration-level equation is ever used. Measured
+    // before any constraint is added (that changes the topology).
+    const LigamentSpec* pt = spec_.findLigament("patlig");
+    const bool rod = pt && hasBody(pt->origin.body) && hasBody(pt->insertion.body);
+    double L = 0;
+    if (rod) {
+        SimTK::State ref = system_.getDefaultState();
+        system_.realize(ref, SimTK::Stage::Position);
+        L = (body(pt->origin.body).findStationLocationInGround(ref, pt->origin.point_m) -
+             body(pt->insertion.body).findStationLocationInGround(ref, pt->insertion.point_m)).norm();
+    }
+    SimTK::MobilizedBody& tib = bodies_.at("tibia");
+    for (int u : {TibiofemoralJoint::Adduction, TibiofemoralJoint::InternalRotation, TibiofemoralJoint::TranslationZ,
+                  TibiofemoralJoint::TranslationX, TibiofemoralJoint::TranslationY}) {
+        SimTK::Constraint::ConstantSpeed c(tib, SimTK::MobilizerUIndex(u), 0.0);
+        c.setDisabledByDefault(true);
+        kneeConstraints_.push_back(c);
+    }
+    if (rod) {
+        SimTK::Constraint::Rod r(bodies_.at(pt->origin.body), pt->origin.point_m, bodies_.at(pt->insertion.body),
+                                 pt->insertion.point_m, L);
+        r.setDisabledByDefault(true);
+        kneeConstraints_.push_back(r);
+    }
+    system_.realizeTopology();
+    return true;
+}
+
+void KneeModel::setKinematicKneeConstraintsEnabled(SimTK::State& s, bool enabled) const {
+    for (const auto& c : kneeConstraints_) {
+        if (enabled) c.enable(s);
+        else c.disable(s);
+    }
+}
+
 SimTK::QIndex KneeModel::extensionQ(const SimTK::State& s) const {
     if (hasKinematicKnee()) return kinematicKnee_.getFirstQIndex(s);
     return SimTK::QIndex(tibiofemoral_.getFirstQIndex(s) + TibiofemoralJoint::Extension);

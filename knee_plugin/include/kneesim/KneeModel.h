@@ -84,6 +84,26 @@ public:
     /// a rig settle dynamically; it adds no static force. Re-realizes topology.
     void addCoordinateDamper(const SimTK::MobilizedBody& body, int mobilizerU, double damping);
 
+    /// Hold every coordinate of a body's mobilizer at its current speed (udot =
+    /// 0; with zero speed the body stays put), e.g. a fixed pelvis and a hip held
+    /// at an angle while CMC drives the knee. Enabled constraints; call before
+    /// making states (re-realizes topology).
+    void holdMobilizer(const std::string& bodyName);
+
+    /// Constraints that make the compliant knee act, for the moment, like a
+    /// kinematic one (seed Appendix C, "Acceleration Capacity of Muscles"): the
+    /// five secondary tibiofemoral speeds held constant (udot = 0) and the
+    /// patellar tendon ('patlig' bundle) held at its length by a rod, so a
+    /// quadriceps force on the patella reaches the tibia instantly. Created
+    /// disabled (call before making states; re-realizes topology); a 6-dof knee
+    /// only. Returns false if the model has no 6-dof knee.
+    bool addKinematicKneeConstraints();
+    /// Enable or disable them in a State (an Instance-stage change). Only for
+    /// acceleration-level questions (capacities): the State's positions need not
+    /// satisfy the rod, so never integrate with them enabled.
+    void setKinematicKneeConstraintsEnabled(SimTK::State& s, bool enabled) const;
+    bool hasKinematicKneeConstraints() const { return !kneeConstraints_.empty(); }
+
     /// q indices of the coordinates that are free in a laxity test at a fixed
     /// flexion: the five secondary tibiofemoral coordinates and the patella.
     std::vector<SimTK::QIndex> secondaryKneeQs(const SimTK::State& s) const;
@@ -108,6 +128,7 @@ private:
     std::unique_ptr<CartilageContact> contact_;
     std::vector<std::unique_ptr<ThelenMuscle>> muscles_;
     std::vector<std::unique_ptr<BodyLoad>> loads_;
+    std::vector<SimTK::Constraint> kneeConstraints_;
 };
 
 }  // namespace kneesim

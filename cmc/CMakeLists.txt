@@ -1,0 +1,15 @@
+# cmc: Computed Muscle Control (seed Appendix C). Library KneeSim::cmc.
+file(GLOB CMC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB CMC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/kneesim/*.h)
+add_library(cmc SHARED ${CMC_SOURCES} ${CMC_HEADERS})
+add_library(KneeSim::cmc ALIAS cmc)
+set_target_properties(cmc PROPERTIES OUTPUT_NAME kneesim_cmc EXPORT_NAME cmc
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(cmc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cmc PUBLIC knee_plugin)
+install(TARGETS cmc EXPORT KneeSimTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
