@@ -1,0 +1,52 @@
+#pragma once
+// StaticOptimizer: CMC's static optimization (seed Appendix C, step 2), as the
+// quadratic program
+//     minimize    sum_i w_i x_i^2                      (w_i: muscle volume weights
+//                                                       for activations, a heavy
+//                                                       weight for reserve actuators)
+//     subject to  A x = b                              (desired accelerations,
+//                                                       linear in the controls)
+//                 lower_i <= x_i <= upper_i            (activation bounds)
+// solved with Ipopt (interior point; exact Hessian 2 diag(w); constant
+// Jacobian A). One Ipopt application is created and kept; each solve can warm
+// start from the previous solution.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kneesim {
+
+struct StaticOptimizationProblem {
+    int n = 0, m = 0;                     ///< variables, equality constraints
+    std::vector<double> weight;           ///< n, > 0
+    std::vector<double> lower, upper;     ///< n
+    std::vector<double> A;                ///< m x n, row-major
+    std::vector<double> b;                ///< m
+};
+
+struct StaticOptimizationResult {
+    bool success = false;
+    std::string status;                   ///< Ipopt's status in words
+    std::vector<double> x;
+    double cost = 0;
+    double constraintViolation = 0;       ///< max |A x - b|
+    int iterations = 0;
+};
+
+class StaticOptimizer {
+public:
+    StaticOptimizer();
+    ~StaticOptimizer();
+    StaticOptimizer(const StaticOptimizer&) = delete;
+    StaticOptimizer& operator=(const StaticOptimizer&) = delete;
+
+    /// Solve; `warmStart` (size n) is the starting point if given, else the
+    /// previous solution when the sizes match, else the bounds' midpoints.
+    StaticOptimizationResult solve(const StaticOptimizationProblem& p, const std::vector<double>* warmStart = nullptr);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kneesim
