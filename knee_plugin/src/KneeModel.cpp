@@ -5,11 +5,13 @@
 #include "kneesim/InputError.h"
 #include "kneesim/KinematicKnee.h"
 #include "kneesim/LigamentSet.h"
+#include "kneesim/MusclePath.h"
 #include "kneesim/PatellofemoralJoint.h"
 #include "kneesim/ThelenMuscle.h"
 #include "kneesim/TibiofemoralJoint.h"
 #include "kneesim/TriangleMesh.h"
 
+#include <optional>
 #include <stdexcept>
 
 namespace kneesim {
@@ -23,12 +25,6 @@ SimTK::Body::Rigid rigidBody(const BodySpec& b) {
     return SimTK::Body::Rigid(SimTK::MassProperties(b.mass_kg, b.massCenter_m, aboutOrigin));
 }
 
-SimTK::Transform xyzBodyFixed(const SimTK::Vec3& angles_deg, const SimTK::Vec3& p_m) {
-    SimTK::Rotation R(SimTK::BodyRotationSequence, angles_deg[0] * SimTK::Pi / 180, SimTK::XAxis,
-                      angles_deg[1] * SimTK::Pi / 180, SimTK::YAxis,
-                      angles_deg[2] * SimTK::Pi / 180, SimTK::ZAxis);
-    return SimTK::Transform(R, p_m);
-}
 
 int quadrantCode(const std::string& q) {
     if (q == "+x") return 1;
@@ -45,6 +41,7 @@ KneeModel::KneeModel(const ModelSpec& spec)
     bodies_.emplace("ground", matter_.Ground());
     SimTK::Force::UniformGravity(forces_, matter_, spec_.gravity_m_per_s2);
 
+    std::optional<KinematicKneeTable> kinematicTable;  // read once, used by the knee and the patella coupling
     // Joints in the order that makes every parent exist before its child.
     std::vector<bool> built(spec_.joints.size(), false);
     for (size_t pass = 0, done = 0; done < spec_.joints.size(); ++pass) {
@@ -90,7 +87,8 @@ KneeModel::KneeModel(const ModelSpec& spec)
                                      "put the offset in default_translation_m");
                 mob = tibiofemoral_;
             } else if (j.type == "kinematic_tibiofemoral") {
-                kinematicKnee_ = KinematicKnee::create(parent, child, loadKinematicKneeTable(j.couplingFile));
+                kinematicTable = loadKinematicKneeTable(j.couplingFile);
+                kinematicKnee_ = KinematicKnee::create(parent, child, *kinematicTable);
                 mob = kinematicKnee_;
             } else if (j.type == "patellofemoral_path") {
                 PatellarPath path = loadPatellarPath(j.pathFile);
@@ -106,11 +104,8 @@ KneeModel::KneeModel(const ModelSpec& spec)
 
     auto index = [&](const std::string& name) { return body(name).getMobilizedBodyIndex(); };
 
-    if (hasKinematicKnee() && hasPatellofemoralJoint())
-        for (const auto& j : spec_.joints)
-            if (j.type == "kinematic_tibiofemoral")
-                KinematicKnee::couplePatella(matter_, kinematicKnee_, patellofemoral_,
-                                             loadKinematicKneeTable(j.couplingFile), patellaTy0_m_);
+    if (kinematicTable && hasPatellofemoralJoint())
+        KinematicKnee::couplePatella(matter_, kinematicKnee_, patellofemoral_, *kinematicTable, patellaTy0_m_);
 
     if (!spec_.ligaments.empty()) {
         std::vector<WrapSphere> spheres;
@@ -136,7 +131,7 @@ KneeModel::KneeModel(const ModelSpec& spec)
 
     if (spec_.contact.present) {
         const ContactSpec& c = spec_.contact;
-        TriangleMesh mesh = loadTriangleMesh(c.meshFile, xyzBodyFixed(c.meshRotationXYZ_deg, c.meshTranslation_m),
+        TriangleMesh mesh = loadTriangleMesh(c.meshFile, transformFromXYZBodyRotation(c.meshRotationXYZ_deg, c.meshTranslation_m),
                                              c.meshScaleToMetres);
         std::vector<ContactPlane> planes;
         for (const auto& p : c.planes) {
@@ -174,14 +169,14 @@ KneeModel::KneeModel(const ModelSpec& spec)
                 if (c.name == w.surface) {
                     pw.kind = PathWrap::Cylinder;
                     pw.index = int(cylinders.size());
-                    cylinders.push_back({c.name, index(c.body), xyzBodyFixed(c.rotationXYZ_deg, c.translation_m),
+                    cylinders.push_back({c.name, index(c.body), transformFromXYZBodyRotation(c.rotationXYZ_deg, c.translation_m),
                                          c.radius_m, quadrantCode(c.quadrant)});
                 }
             for (const auto& e : spec_.wrapEllipsoids)
                 if (e.name == w.surface) {
                     pw.kind = PathWrap::Ellipsoid;
                     pw.index = int(ellipsoids.size());
-                    ellipsoids.push_back({e.name, index(e.body), xyzBodyFixed(e.rotationXYZ_deg, e.translation_m),
+                    ellipsoids.push_back({e.name, index(e.body), transformFromXYZBodyRotation(e.rotationXYZ_deg, e.translation_m),
                                           e.radii_m});
                 }
             wraps.push_back(pw);

@@ -29,10 +29,6 @@ PatellarPath loadPatellarPath(const std::string& csvPath) {
     return p;
 }
 
-SimTK::Function* newInterpolatingSpline(const std::vector<double>& x, const std::vector<double>& y) {
-    return new NaturalCubicSpline(x, y);
-}
-
 SimTK::MobilizedBody::FunctionBased PatellofemoralJoint::create(SimTK::MobilizedBody& femur,
                                                                 const SimTK::Body& patellaBody,
                                                                 const PatellarPath& path,
@@ -45,8 +41,8 @@ SimTK::MobilizedBody::FunctionBased PatellofemoralJoint::create(SimTK::Mobilized
     std::vector<const Function*> f(6);
     f[0] = new Function::Constant(0.0, 1);                      // rotation about x
     f[1] = new Function::Constant(0.0, 1);                      // rotation about y
-    f[2] = newInterpolatingSpline(q, path.rz_rad);              // rotation about z
-    f[3] = newInterpolatingSpline(q, path.tx_m);                // x translation
+    f[2] = new NaturalCubicSpline(q, path.rz_rad);              // rotation about z
+    f[3] = new NaturalCubicSpline(q, path.tx_m);                // x translation
     SimTK::Vector affine(2);
     affine[0] = 1.0; affine[1] = defaultTy_m;                   // ty = q + ty0
     f[4] = new Function::Linear(affine);

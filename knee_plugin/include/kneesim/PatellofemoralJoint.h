@@ -26,9 +26,6 @@ struct PatellarPath {
 /// distinct ty values. Errors are InputError naming the file.
 PatellarPath loadPatellarPath(const std::string& csvPath);
 
-/// A natural cubic spline through (x, y) as a Simbody Function (continuous
-/// second derivative, linear beyond the data; see NaturalCubicSpline).
-SimTK::Function* newInterpolatingSpline(const std::vector<double>& x, const std::vector<double>& y);
 
 class PatellofemoralJoint {
 public:
