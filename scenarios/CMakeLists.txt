@@ -4,7 +4,7 @@ file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kneesim
 foreach(src ${SCENARIO_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE knee_plugin analysis)
+  target_link_libraries(${name} PRIVATE knee_plugin analysis cmc)
   target_link_libraries(${name} PRIVATE CLI11::CLI11)
   target_compile_definitions(${name} PRIVATE
     KNEESIM_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -43,6 +43,20 @@ struct ExcitationSolution {
     bool saturated = false;       ///< u hit a bound short of a*: the force is out of reach in T
 };
 
+/// The tendon forces a muscle can reach at the window's end: with the
+/// excitation at its floor and at 1 (CMC's bounds on the static optimization,
+/// so it never asks for a force the muscle's dynamics cannot deliver in T).
+struct ReachableForces {
+    double min_N = 0, max_N = 0;
+};
+ReachableForces reachableTendonForces(const MuscleWindowStart& start, double window_s, const ThelenMuscleParams& p);
+/// The tendon force at the window's end with mean activation aMean over it
+/// (the inverse of steps 1-2; bisection on the force).
+double tendonForceForMeanActivation(double aMean, const MuscleWindowStart& start, double window_s,
+                                    const ThelenMuscleParams& p);
+/// Mean activation over the window with excitation u held (Eq 9, tau of a0).
+double meanActivationForExcitation(double a0, double u, double window_s, const ThelenMuscleParams& p);
+
 /// Inverse of Eq 13: the tendon strain at normalised tendon force f >= 0.
 double tendonStrainForNormalizedForce(double f, const ThelenMuscleParams& p);
 

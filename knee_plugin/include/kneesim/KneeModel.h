@@ -114,6 +114,30 @@ public:
     /// 6-dof and the kinematic knee alike.
     SimTK::QIndex extensionQ(const SimTK::State& s) const;
 
+    /// A named generalized coordinate, as users (and OpenSim files) see it:
+    /// value = sign * q of one mobilizer coordinate, in rad (rotational) or m.
+    /// Names come from the joints' coordinate_names; the knee's are
+    /// TibiofemoralJoint::coordinateNames() (knee_flexion = -extension, so
+    /// sign = -1) and patella_rise (the patella's rise along its path from its
+    /// reference height, m); unnamed coordinates are <joint>_<index>.
+    struct Coordinate {
+        std::string name;
+        SimTK::MobilizedBodyIndex body;
+        int mobilizerQ = 0;
+        double sign = 1;
+        bool rotational = true;
+    };
+    /// Every coordinate, in mobilizer order.
+    const std::vector<Coordinate>& coordinates() const;
+    /// Throws InputError naming the model file and listing the coordinates if
+    /// `name` is not one.
+    const Coordinate& findCoordinate(const std::string& name) const;
+    SimTK::QIndex qIndex(const SimTK::State& s, const Coordinate& c) const;
+    SimTK::UIndex uIndex(const SimTK::State& s, const Coordinate& c) const;
+    /// sign * q and sign * u (the user's value and speed).
+    double coordinateValue(const SimTK::State& s, const Coordinate& c) const;
+    double coordinateSpeed(const SimTK::State& s, const Coordinate& c) const;
+
 private:
     ModelSpec spec_;
     SimTK::MultibodySystem system_;
@@ -129,6 +153,7 @@ private:
     std::vector<std::unique_ptr<ThelenMuscle>> muscles_;
     std::vector<std::unique_ptr<BodyLoad>> loads_;
     std::vector<SimTK::Constraint> kneeConstraints_;
+    mutable std::vector<Coordinate> coordinates_;  // built on first use
 };
 
 }  // namespace kneesim

@@ -1,0 +1,44 @@
+#pragma once
+// KneeFlexionTask: the seed's Chapter 4 dynamic simulation (the knee-flexion
+// task imaged by Westphal et al. 2012), as a CMC setup on a lower-limb model:
+//  - pelvis held with 90 deg posterior tilt (supine), hip flexion held at 20 deg
+//    (the external support of the experimental rig);
+//  - knee flexion tracked along a 0.5 Hz sine between 5 and 45 deg (the seed:
+//    "oscillated between 5 and 45 deg"), starting at 5 deg;
+//  - ankle tracked at a fixed angle, subtalar and metatarsophalangeal joints
+//    held (the seed does not say; they carry no tracked motion);
+//  - the other five tibiofemoral coordinates and the patella free (predicted).
+// Ankle angle: the seed says "a desired fixed value (30 deg)" of dorsiflexion.
+// At +30 deg (dorsiflexed) and 5 deg knee flexion the gastrocnemii of Table 25
+// are stretched to 2000 N of passive force, which no dorsiflexor can hold; a
+// relaxed supine foot rests plantarflexed, so the default is -30 deg
+// (plantarflexion 30 deg), and it is a parameter.
+#include "kneesim/KneeModel.h"
+#include "kneesim/MuscleCmc.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kneesim {
+
+struct KneeFlexionTaskOptions {
+    double minFlexion_deg = 5, maxFlexion_deg = 45, frequency_Hz = 0.5;
+    double hipFlexion_deg = 20, pelvisTilt_deg = 90, ankleAngle_deg = -30;
+    double kneeKp = 100, kneeKv = 20, ankleKp = 100, ankleKv = 20;
+    double reserveOptimalForce_Nm = 1.0;  ///< 0: no reserves
+};
+
+/// Knee flexion (deg) of the task at time t (s): a sine starting at the minimum.
+double kneeFlexionTaskTarget_deg(const KneeFlexionTaskOptions& o, double t_s);
+
+/// Holds the pelvis, the hip, the subtalar and mtp joints of `model` (call
+/// before making states) and returns the CMC targets (knee_flexion,
+/// ankle_angle). Throws InputError if the model lacks those bodies or coordinates.
+std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFlexionTaskOptions& o);
+
+/// The task's initial state: posture at t = 0, muscles in equilibrium (CMC's
+/// initializeActivations then sets activations and settles the knee).
+SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexionTaskOptions& o);
+
+}  // namespace kneesim

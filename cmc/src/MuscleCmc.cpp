@@ -1,0 +1,266 @@
+#include "kneesim/MuscleCmc.h"
+
+#include "kneesim/MuscleDynamicsInversion.h"
+#include "kneesim/MusclePath.h"
+#include "kneesim/StaticEquilibrium.h"
+#include "kneesim/ThelenMuscle.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace kneesim {
+
+MuscleCmcError::MuscleCmcError(double time, const std::string& cause)
+    : std::runtime_error([&] {
+          std::ostringstream o;
+          o << "CMC failed at t = " << time << " s: " << cause;
+          return o.str();
+      }()),
+      time_(time) {}
+
+MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, MuscleCmcSettings settings)
+    : model_(model), targets_(std::move(targets)), settings_(settings), capacity_(model) {
+    if (targets_.empty()) throw std::invalid_argument("CMC: no tracked coordinates");
+    if (!(settings_.window_s > 0)) throw std::invalid_argument("CMC: the window length must be positive");
+    if (model_.getNumMuscles() == 0) throw std::invalid_argument("CMC: the model has no muscles");
+    for (const MuscleCmcTarget& t : targets_) {
+        coords_.push_back(model_.findCoordinate(t.coordinate));  // InputError names the model file
+        if (!t.trajectory) throw std::invalid_argument("CMC: tracked coordinate '" + t.coordinate + "' has no trajectory");
+        if (!(t.kp > 0) || !(t.kv > 0))
+            throw std::invalid_argument("CMC: the gains of tracked coordinate '" + t.coordinate +
+                                        "' must be positive (kp = " + std::to_string(t.kp) +
+                                        ", kv = " + std::to_string(t.kv) + ")");
+        if (!(t.reserveOptimalForce >= 0))
+            throw std::invalid_argument("CMC: the reserve of '" + t.coordinate + "' must be >= 0");
+    }
+    // One reserve actuator per tracked coordinate (a zero optimal force bounds
+    // its control at 0), on the coordinate's own mobility.
+    for (const KneeModel::Coordinate& c : coords_)
+        reserves_.emplace_back(model_.forces(), model_.matter().getMobilizedBody(c.body),
+                               SimTK::MobilizerUIndex(c.mobilizerQ), 0.0);
+    model_.system().realizeTopology();
+
+    const int M = model_.getNumMuscles(), K = int(targets_.size());
+    double meanVolume = 0;
+    for (int m = 0; m < M; ++m) {
+        const ThelenMuscleParams& p = model_.muscle(m).getParams();
+        volumeWeight_.push_back(p.maxIsometricForce_N * p.optimalFiberLength_m);
+        meanVolume += volumeWeight_.back() / M;
+    }
+    for (double& w : volumeWeight_) w /= meanVolume;
+    activeForce_N_.assign(M, 0.0);
+    passiveForce_N_.assign(M, 0.0);
+    problem_.n = M + K;
+    problem_.m = K;
+    problem_.weight = volumeWeight_;
+    problem_.lower.assign(M + K, 0.0);
+    problem_.upper.assign(M + K, 1.0);
+    for (int m = 0; m < M; ++m) problem_.lower[m] = model_.muscle(m).getParams().minimumActivation;
+    for (int k = 0; k < K; ++k) {
+        problem_.weight.push_back(settings_.reserveWeight);
+        const double bound = targets_[k].reserveOptimalForce > 0 ? settings_.reserveControlBound : 0.0;
+        problem_.lower[M + k] = -bound;
+        problem_.upper[M + k] = bound;
+    }
+    problem_.A.assign(size_t(K) * (M + K), 0.0);
+    problem_.b.assign(K, 0.0);
+    window_.target.assign(K, 0.0);
+    window_.value.assign(K, 0.0);
+    window_.error.assign(K, 0.0);
+    window_.desiredAcceleration.assign(K, 0.0);
+    window_.reserve.assign(K, 0.0);
+    window_.optimalActivation.assign(M, 0.0);
+    window_.desiredForce_N.assign(M, 0.0);
+    window_.excitation.assign(M, 0.0);
+    udot0_.assign(K, 0.0);
+    R_.resize(K, K);
+}
+
+void MuscleCmc::linearize(const SimTK::State& s) {
+    const SimTK::MultibodySystem& system = model_.system();
+    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+    system.realize(s, SimTK::Stage::Dynamics);
+    if (trackedU_.empty())
+        for (const KneeModel::Coordinate& c : coords_) trackedU_.push_back(model_.uIndex(s, c));
+    // Capacities per newton of each muscle's tension (AccelerationCapacity).
+    capacity_.compute(s, trackedU_, settings_.capacityMode, C_);
+    // The accelerations of the same (constrained) system with every force as
+    // it is, reserves off; then the muscles' current tendon forces taken out
+    // through their capacities (linear in the forces).
+    work_ = s;
+    if (settings_.capacityMode != AccelerationCapacity::Mode::Plain) model_.setKinematicKneeConstraintsEnabled(work_, true);
+    for (const auto& r : reserves_) r.setForce(work_, 0.0);
+    system.realize(work_, SimTK::Stage::Acceleration);
+    const int M = model_.getNumMuscles(), K = int(coords_.size());
+    for (int k = 0; k < K; ++k) {
+        double u = work_.getUDot()[trackedU_[k]];
+        for (int m = 0; m < M; ++m) u -= C_(k, m) * model_.muscle(m).getTendonForce(s);
+        udot0_[k] = u;
+    }
+    // Reserve capacities: unit generalized force on each tracked mobility.
+    mobility_.resize(work_.getNU());
+    bodyForces_.resize(matter.getNumBodies());
+    mobility_ = 0;
+    bodyForces_ = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
+    matter.calcAcceleration(work_, mobility_, bodyForces_, udotVel_, A_GB_);  // velocity terms only
+    for (int j = 0; j < K; ++j) {
+        mobility_ = 0;
+        mobility_[trackedU_[j]] = 1.0;
+        matter.calcAcceleration(work_, mobility_, bodyForces_, udot_, A_GB_);
+        for (int k = 0; k < K; ++k) R_(k, j) = udot_[trackedU_[k]] - udotVel_[trackedU_[k]];
+    }
+}
+
+const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
+    const double t = s.getTime(), T = settings_.window_s;
+    const int M = model_.getNumMuscles(), K = int(coords_.size());
+    MuscleCmcWindow& w = window_;
+    w.time = t;
+    // 1. Eq 17, in the user's sign; the mobility's acceleration is sign times it.
+    SimTK::Vector tt(1, t), tT(1, t + T);
+    static const SimTK::Array_<int> d1(1, 0), d2(2, 0);
+    model_.system().realize(s, SimTK::Stage::Velocity);
+    for (int k = 0; k < K; ++k) {
+        const SimTK::Function& f = *targets_[k].trajectory;
+        const double qexp = f.calcValue(tt), qdexp = f.calcDerivative(d1, tt), qddexpT = f.calcDerivative(d2, tT);
+        const double q = model_.coordinateValue(s, coords_[k]), qd = model_.coordinateSpeed(s, coords_[k]);
+        w.target[k] = qexp;
+        w.value[k] = q;
+        w.error[k] = q - qexp;
+        w.desiredAcceleration[k] = qddexpT + targets_[k].kv * (qdexp - qd) + targets_[k].kp * (qexp - q);
+        if (!std::isfinite(w.desiredAcceleration[k]))
+            throw MuscleCmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
+                                        "' is not finite (NaN in its trajectory or in the state)");
+    }
+    // 2. Linearization.
+    linearize(s);
+    // 3. Static optimization over activations (and reserve controls).
+    const int n = M + K;
+    for (int k = 0; k < K; ++k) problem_.b[k] = coords_[k].sign * w.desiredAcceleration[k] - udot0_[k];
+    // Each muscle's force at the window's end is, to first order, linear in its
+    // mean activation over the window, between what the floor excitation and
+    // full excitation reach (MuscleDynamicsInversion): F = F_lo + (a - a_lo) k
+    // with k = (F_hi - F_lo)/(a_hi - a_lo), a in [a_lo, a_hi]. So the
+    // optimization never asks for a force the muscle cannot deliver in T.
+    for (int m = 0; m < M; ++m) {
+        const ThelenMuscle& mus = model_.muscle(m);
+        const ThelenMuscleParams& p = mus.getParams();
+        const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
+                                      mus.getLengtheningSpeed(s)};
+        const double aLo = meanActivationForExcitation(start.activation, p.minimumActivation, T, p);
+        const double aHi = meanActivationForExcitation(start.activation, 1.0, T, p);
+        const double fLo = tendonForceForMeanActivation(aLo, start, T, p);
+        const double fHi = tendonForceForMeanActivation(aHi, start, T, p);
+        activeForce_N_[m] = (fHi - fLo) / (aHi - aLo);  // N per unit activation
+        passiveForce_N_[m] = fLo - aLo * activeForce_N_[m];  // F = passive + a * active
+        problem_.lower[m] = aLo;
+        problem_.upper[m] = aHi;
+        for (int k = 0; k < K; ++k) {
+            problem_.A[size_t(k) * n + m] = C_(k, m) * activeForce_N_[m];
+            problem_.b[k] -= C_(k, m) * passiveForce_N_[m];
+        }
+    }
+    for (int k = 0; k < K; ++k)
+        for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+    const StaticOptimizationResult r = optimizer_.solve(problem_);
+    w.optimizerStatus = r.status;
+    w.optimizerSuccess = r.success;
+    w.optimizerIterations = r.iterations;
+    w.constraintViolation = r.constraintViolation;
+    if (!r.success)
+        throw MuscleCmcError(t, "static optimization: " + r.status +
+                                    (K > 0 && targets_[0].reserveOptimalForce == 0 ? " (no reserve actuators)" : ""));
+    // 4. Excitations that deliver the optimal forces at t + T.
+    w.saturatedMuscles = 0;
+    for (int m = 0; m < M; ++m) {
+        const ThelenMuscle& mus = model_.muscle(m);
+        w.optimalActivation[m] = r.x[m];
+        w.desiredForce_N[m] = r.x[m] * activeForce_N_[m] + passiveForce_N_[m];
+        const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
+                                      mus.getLengtheningSpeed(s)};
+        const ExcitationSolution e = excitationForTendonForce(w.desiredForce_N[m], start, T, mus.getParams());
+        w.excitation[m] = e.excitation;
+        w.saturatedMuscles += e.saturated ? 1 : 0;
+        mus.setExcitation(s, e.excitation);
+    }
+    for (int k = 0; k < K; ++k) {
+        const double g = r.x[M + k] * targets_[k].reserveOptimalForce;  // on the mobility
+        reserves_[k].setForce(s, g);
+        w.reserve[k] = coords_[k].sign * g;
+    }
+    return w;
+}
+
+void MuscleCmc::initializeActivations(SimTK::State& s) {
+    const int M = model_.getNumMuscles(), K = int(coords_.size());
+    SimTK::Vector tt(1, s.getTime());
+    static const SimTK::Array_<int> d2(2, 0);
+    for (int pass = 0; pass < 4; ++pass) {
+        model_.system().realize(s, SimTK::Stage::Velocity);
+        linearize(s);
+        const int n = M + K;
+        for (int k = 0; k < K; ++k)
+            problem_.b[k] = coords_[k].sign * targets_[k].trajectory->calcDerivative(d2, tt) - udot0_[k];
+        for (int m = 0; m < M; ++m) {
+            const ThelenMuscle& mus = model_.muscle(m);
+            const ThelenMuscleParams& p = mus.getParams();
+            const ThelenFiberState f = mus.calcFiberState(s);
+            activeForce_N_[m] = p.maxIsometricForce_N * f.cosPennation * f.activeForceLength;  // isometric
+            passiveForce_N_[m] = p.maxIsometricForce_N * f.cosPennation * f.normPassiveForce;
+            for (int k = 0; k < K; ++k) {
+                problem_.A[size_t(k) * n + m] = C_(k, m) * activeForce_N_[m];
+                problem_.b[k] -= C_(k, m) * passiveForce_N_[m];
+            }
+        }
+        for (int k = 0; k < K; ++k)
+            for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+        const StaticOptimizationResult r = optimizer_.solve(problem_);
+        if (!r.success) throw MuscleCmcError(s.getTime(), "initial static optimization: " + r.status);
+        for (int m = 0; m < M; ++m) {
+            model_.muscle(m).setActivation(s, r.x[m]);
+            model_.muscle(m).setExcitation(s, r.x[m]);
+        }
+        for (int k = 0; k < K; ++k) reserves_[k].setForce(s, r.x[M + k] * targets_[k].reserveOptimalForce);
+        model_.equilibrateMuscles(s);
+        // The knee's free coordinates (secondary tibiofemoral, patella) settle
+        // under the new muscle forces; otherwise the first window starts with the
+        // patella accelerating and the tendons unloading.
+        if (settings_.equilibrateKneeAtStart && model_.hasTibiofemoralJoint()) {
+            EquilibriumOptions eo;
+            eo.maxStepPerQ = model_.secondaryKneeMaxSteps();
+            // Stiff tendons: fibers re-equilibrated at every trial configuration,
+            // or the solution would not survive their equilibration afterwards.
+            eo.onConfigurationChange = [this](SimTK::State& st) { model_.equilibrateMuscles(st); };
+            const SimTK::Vector u = s.getU();
+            const EquilibriumResult er = solveStaticEquilibrium(model_.system(), s, model_.secondaryKneeQs(s), eo);
+            s.updU() = u;  // the solver zeroes speeds; keep the caller's
+            if (!er.converged)
+                throw MuscleCmcError(s.getTime(), "the knee finds no static equilibrium at the start (residual " +
+                                                      std::to_string(er.residual) + ")");
+        }
+    }
+}
+
+void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
+    SimTK::RungeKuttaMersonIntegrator integ(model_.system());
+    integ.setAccuracy(settings_.integratorAccuracy);
+    integ.setReturnEveryInternalStep(false);
+    SimTK::TimeStepper ts(model_.system(), integ);
+    ts.initialize(s);
+    try {
+        while (integ.getTime() < t1 - 1e-12) ts.stepTo(t1);
+    } catch (const std::exception& e) {
+        throw MuscleCmcError(integ.getTime(), std::string("integration failed: ") + e.what());
+    }
+    s = integ.getState();
+}
+
+void MuscleCmc::run(SimTK::State& s, double tEnd, const Observer& observe) {
+    while (s.getTime() < tEnd - 1e-12) {
+        solveWindow(s);
+        integrateWindow(s, std::min(tEnd, s.getTime() + settings_.window_s));
+        if (observe) observe(s, window_);
+    }
+}
+
+}  // namespace kneesim

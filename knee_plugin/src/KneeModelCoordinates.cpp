@@ -1,0 +1,82 @@
+// KneeModel's named coordinates: the map from the names users see (a model
+// file's coordinate_names, OpenSim-style) to mobilizer coordinates and signs.
+#include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+#include "kneesim/TibiofemoralJoint.h"
+
+namespace kneesim {
+
+namespace {
+struct Slot {
+    int mobilizerQ;
+    double sign;
+    bool rotational;
+};
+// Mobilizer q of each coordinate in a joint's declared name order.
+std::vector<Slot> slotsOf(const std::string& type) {
+    // Bushings are permuted to (z, x, y) (TibiofemoralJoint.h): q = [rz, rx, ry,
+    // tz, tx, ty] while names are declared [rz, rx, ry, tx, ty, tz].
+    if (type == "bushing_312") return {{0, 1, true}, {1, 1, true}, {2, 1, true}, {4, 1, false}, {5, 1, false}, {3, 1, false}};
+    if (type == "tibiofemoral_6dof")
+        return {{TibiofemoralJoint::Extension, TibiofemoralJoint::kFlexionSign, true},
+                {TibiofemoralJoint::Adduction, 1, true},
+                {TibiofemoralJoint::InternalRotation, 1, true},
+                {TibiofemoralJoint::TranslationX, 1, false},
+                {TibiofemoralJoint::TranslationY, 1, false},
+                {TibiofemoralJoint::TranslationZ, 1, false}};
+    if (type == "gimbal_312") return {{0, 1, true}, {1, 1, true}, {2, 1, true}};
+    if (type == "pin") return {{0, 1, true}};
+    if (type == "kinematic_tibiofemoral") return {{0, -1, true}};  // q = extension
+    if (type == "patellofemoral_path") return {{0, 1, false}};
+    return {};
+}
+std::vector<std::string> defaultNamesOf(const JointSpec& j, size_t n) {
+    if (j.type == "tibiofemoral_6dof") {
+        const char* const* names = TibiofemoralJoint::coordinateNames();
+        return std::vector<std::string>(names, names + 6);
+    }
+    if (j.type == "kinematic_tibiofemoral") return {"knee_flexion"};
+    if (j.type == "patellofemoral_path") return {"patella_rise"};
+    std::vector<std::string> names;
+    for (size_t i = 0; i < n; ++i) names.push_back(j.name + "_" + std::to_string(i));
+    return names;
+}
+}  // namespace
+
+const std::vector<KneeModel::Coordinate>& KneeModel::coordinates() const {
+    if (!coordinates_.empty()) return coordinates_;
+    for (const JointSpec& j : spec_.joints) {
+        const std::vector<Slot> slots = slotsOf(j.type);
+        if (slots.empty() || !hasBody(j.child)) continue;
+        const std::vector<std::string> names =
+            j.coordinateNames.size() == slots.size() ? j.coordinateNames : defaultNamesOf(j, slots.size());
+        for (size_t i = 0; i < slots.size(); ++i)
+            coordinates_.push_back({names[i], body(j.child).getMobilizedBodyIndex(), slots[i].mobilizerQ,
+                                    slots[i].sign, slots[i].rotational});
+    }
+    return coordinates_;
+}
+
+const KneeModel::Coordinate& KneeModel::findCoordinate(const std::string& name) const {
+    std::string all;
+    for (const Coordinate& c : coordinates()) {
+        if (c.name == name) return c;
+        all += (all.empty() ? "" : ", ") + c.name;
+    }
+    throw InputError(spec_.sourceFile, "coordinate '" + name + "'", "not a coordinate of this model; it has: " + all);
+}
+
+SimTK::QIndex KneeModel::qIndex(const SimTK::State& s, const Coordinate& c) const {
+    return SimTK::QIndex(matter_.getMobilizedBody(c.body).getFirstQIndex(s) + c.mobilizerQ);
+}
+SimTK::UIndex KneeModel::uIndex(const SimTK::State& s, const Coordinate& c) const {
+    return SimTK::UIndex(matter_.getMobilizedBody(c.body).getFirstUIndex(s) + c.mobilizerQ);  // qdot = u mobilizers
+}
+double KneeModel::coordinateValue(const SimTK::State& s, const Coordinate& c) const {
+    return c.sign * s.getQ()[qIndex(s, c)];
+}
+double KneeModel::coordinateSpeed(const SimTK::State& s, const Coordinate& c) const {
+    return c.sign * s.getU()[uIndex(s, c)];
+}
+
+}  // namespace kneesim

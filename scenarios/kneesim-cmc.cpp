@@ -1,0 +1,162 @@
+// kneesim-cmc: Computed Muscle Control of the lower-limb model with its 6-dof
+// knee (seed Appendix C, Chapter 4 knee-flexion task): knee flexion tracked
+// along a 0.5 Hz sine between 5 and 45 deg, ankle tracked at a fixed angle,
+// pelvis and hip held, the knee's secondary motion predicted.
+//   kneesim-cmc --out results/cmc_knee_flexion           # built-in model, 4 s
+//   kneesim-cmc --capacity plain --duration 1             # the seed's reason for the change
+// Writes .sto files (states, excitations, forces, ligaments, contact, tracking,
+// reserves, optimizer), PNG plots, summary.json and summary.md into --out.
+// Exit: 0 done; 1 CMC failed (what was computed is written); 2 bad input.
+#include "kneesim/CmcRecorder.h"
+#include "kneesim/InputError.h"
+#include "kneesim/KneeFlexionTask.h"
+#include "kneesim/ModelFile.h"
+#include "kneesim/MuscleCmc.h"
+#include "kneesim/StoTable.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+using namespace kneesim;
+
+namespace {
+std::string toolsDirectory() {
+    namespace fs = std::filesystem;
+    if (const char* e = std::getenv("KNEESIM_TOOLS_DIR")) return e;
+    if (fs::exists(KNEESIM_TOOLS_DIR)) return KNEESIM_TOOLS_DIR;
+    return (fs::path(defaultModelDirectory()).parent_path() / "tools").string();
+}
+
+void writeSummary(const std::string& dir, const std::string& modelFile, const std::string& mode,
+                  const KneeFlexionTaskOptions& o, const CmcRecorder& rec, double simulated_s, double wall_s,
+                  const std::string& failure) {
+    const std::vector<CmcTrackingSummary> all = rec.summarize(0.0);
+    std::ostringstream md, js;
+    md << "# CMC knee-flexion task\n\nModel: `" << modelFile << "`  \nCapacity mode: " << mode
+       << "  \nTask: knee flexion " << o.minFlexion_deg << "-" << o.maxFlexion_deg << " deg at " << o.frequency_Hz
+       << " Hz; ankle at " << o.ankleAngle_deg << " deg; hip flexion " << o.hipFlexion_deg << " deg, pelvis tilt "
+       << o.pelvisTilt_deg << " deg (held)  \nSimulated: " << simulated_s << " s in " << rec.numWindows()
+       << " windows; wall time " << wall_s << " s (" << (simulated_s > 0 ? wall_s / simulated_s : 0)
+       << " wall-s per simulated s)\n\n";
+    if (!failure.empty()) md << "**FAILED:** " << failure << "\n\n";
+    md << "| coordinate | mean abs error | RMS error | max abs error | max abs reserve | RMS reserve |\n"
+          "|---|---|---|---|---|---|\n";
+    js << "{\n  \"model\": \"" << modelFile << "\",\n  \"capacity_mode\": \"" << mode << "\",\n  \"simulated_s\": "
+       << simulated_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"windows\": " << rec.numWindows()
+       << ",\n  \"failed\": " << (failure.empty() ? "false" : "true") << ",\n  \"tracking\": [";
+    for (size_t k = 0; k < all.size(); ++k) {
+        const CmcTrackingSummary& s = all[k];
+        const char* u = s.rotational ? "deg" : "m";
+        const char* r = s.rotational ? "N m" : "N";
+        md << "| " << s.coordinate << " | " << s.meanAbsError << " " << u << " | " << s.rmsError << " " << u << " | "
+           << s.maxAbsError << " " << u << " | " << s.maxAbsReserve << " " << r << " | " << s.rmsReserve << " " << r
+           << " |\n";
+        js << (k ? "," : "") << "\n    {\"coordinate\": \"" << s.coordinate << "\", \"unit\": \"" << u
+           << "\", \"mean_abs_error\": " << s.meanAbsError << ", \"rms_error\": " << s.rmsError
+           << ", \"max_abs_error\": " << s.maxAbsError << ", \"max_abs_reserve\": " << s.maxAbsReserve
+           << ", \"rms_reserve\": " << s.rmsReserve << "}";
+    }
+    js << "\n  ]" << (failure.empty() ? "" : ",\n  \"failure\": \"" + failure + "\"") << "\n}\n";
+    md << "\nFiles: states.sto, kinematics.sto, excitations.sto, activations.sto, muscle_forces.sto, "
+          "ligament_forces.sto, contact.sto, tracking.sto, reserves.sto, optimizer.sto (one row per 10 ms window).\n";
+    writeTextFileAtomically((std::filesystem::path(dir) / "summary.md").string(), md.str());
+    writeTextFileAtomically((std::filesystem::path(dir) / "summary.json").string(), js.str());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"kneesim-cmc: Computed Muscle Control of the knee-flexion task with the 6-dof knee (seed Appendix C, Chapter 4)"};
+    std::string modelFile = defaultModelDirectory() + "/lower_limb/lower_limb.toml";
+    std::string outDir = "results/cmc_knee_flexion", mode = "constrained";
+    double duration_s = 4.0;
+    KneeFlexionTaskOptions task;
+    MuscleCmcSettings settings;
+    bool noPlots = false;
+    app.add_option("--model", modelFile, "lower-limb model file (TOML)")->capture_default_str();
+    app.add_option("--out", outDir, "output directory")->capture_default_str();
+    app.add_option("--duration", duration_s, "simulated time (s)")->capture_default_str()->check(CLI::Range(0.01, 600.0));
+    app.add_option("--capacity", mode, "acceleration capacities: constrained (the seed's), plain")
+        ->capture_default_str()->check(CLI::IsMember({"constrained", "plain"}));
+    app.add_option("--window", settings.window_s, "control window T (s)")->capture_default_str()->check(CLI::Range(1e-4, 0.1));
+    app.add_option("--accuracy", settings.integratorAccuracy, "integrator accuracy")->capture_default_str()->check(CLI::Range(1e-10, 1e-1));
+    app.add_option("--min-flexion", task.minFlexion_deg, "knee flexion minimum (deg)")->capture_default_str()->check(CLI::Range(0.0, 120.0));
+    app.add_option("--max-flexion", task.maxFlexion_deg, "knee flexion maximum (deg)")->capture_default_str()->check(CLI::Range(0.0, 120.0));
+    app.add_option("--frequency", task.frequency_Hz, "knee flexion frequency (Hz)")->capture_default_str()->check(CLI::Range(0.01, 5.0));
+    app.add_option("--ankle", task.ankleAngle_deg, "ankle angle to hold (deg, + dorsiflexion)")->capture_default_str()->check(CLI::Range(-60.0, 40.0));
+    app.add_option("--hip-flexion", task.hipFlexion_deg, "hip flexion held (deg)")->capture_default_str()->check(CLI::Range(-30.0, 120.0));
+    app.add_option("--kp", task.kneeKp, "knee Eq 17 position gain (1/s^2)")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--kv", task.kneeKv, "knee Eq 17 speed gain (1/s)")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--ankle-kp", task.ankleKp, "ankle position gain (1/s^2)")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--ankle-kv", task.ankleKv, "ankle speed gain (1/s)")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--reserve", task.reserveOptimalForce_Nm, "reserve torque per unit control (N m); 0: no reserves")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_flag("--no-plots", noPlots, "skip the PNG plots");
+    CLI11_PARSE(app, argc, argv);
+    if (task.minFlexion_deg >= task.maxFlexion_deg) {
+        std::cerr << "error: --min-flexion (" << task.minFlexion_deg << ") must be below --max-flexion ("
+                  << task.maxFlexion_deg << ")\n";
+        return 2;
+    }
+    settings.capacityMode = mode == "plain" ? AccelerationCapacity::Mode::Plain : AccelerationCapacity::Mode::KneeConstrained;
+
+    std::unique_ptr<KneeModel> model;
+    std::unique_ptr<MuscleCmc> cmc;
+    SimTK::State s;
+    try {
+        model = std::make_unique<KneeModel>(loadModelSpec(modelFile));
+        std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(*model, task);
+        cmc = std::make_unique<MuscleCmc>(*model, std::move(targets), settings);
+        s = kneeFlexionTaskInitialState(*model, task);
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    }
+    CmcRecorder rec(*model, *cmc);
+    std::string failure;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto tw = t0;
+    try {
+        cmc->initializeActivations(s);
+        cmc->run(s, duration_s, [&](const SimTK::State& st, const MuscleCmcWindow& w) {
+            const auto now = std::chrono::steady_clock::now();
+            rec.record(st, w, std::chrono::duration<double>(now - tw).count());
+            tw = now;
+            if (rec.numWindows() % 10 == 0) {
+                const double wall = std::chrono::duration<double>(now - t0).count();
+                std::fprintf(stderr, "\rt = %6.2f / %.2f s  knee %6.2f deg (target %6.2f)  wall %6.1f s", st.getTime(),
+                             duration_s, w.value[0] * 180 / SimTK::Pi, w.target[0] * 180 / SimTK::Pi, wall);
+            }
+        });
+    } catch (const MuscleCmcError& e) {
+        failure = e.what();
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "\n");
+    rec.write(outDir);
+    writeSummary(outDir, modelFile, mode, task, rec, s.getTime(), wall, failure);
+    if (!noPlots) {
+        std::string cmd = "/usr/bin/python3 \"" + toolsDirectory() + "/plot_cmc.py\" \"" + outDir + "\" > /dev/null";
+        if (std::system(cmd.c_str()) != 0)
+            std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
+    }
+    const std::vector<CmcTrackingSummary> sum = rec.summarize(0.0);
+    for (const auto& x : sum)
+        std::printf("%-16s mean abs error %.3f %s, max %.3f; reserve max %.3f %s\n", x.coordinate.c_str(),
+                    x.meanAbsError, x.rotational ? "deg" : "m", x.maxAbsError, x.maxAbsReserve,
+                    x.rotational ? "N m" : "N");
+    std::printf("simulated %.2f s, wall %.1f s (%.2f wall-s per simulated s); results in %s\n", s.getTime(), wall,
+                s.getTime() > 0 ? wall / s.getTime() : 0.0, outDir.c_str());
+    if (!failure.empty()) {
+        std::fprintf(stderr, "error: %s (results up to then are written)\n", failure.c_str());
+        return 1;
+    }
+    return 0;
+}
