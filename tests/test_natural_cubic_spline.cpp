@@ -42,3 +42,23 @@ TEST(NaturalCubicSpline, RejectsBadKnots) {
     EXPECT_THROW(NaturalCubicSpline({0, 0}, {1, 2}), std::invalid_argument);
     EXPECT_THROW(NaturalCubicSpline({0, 1}, {1}), std::invalid_argument);
 }
+
+// Not-a-knot ends: any cubic polynomial is reproduced exactly (value, slope,
+// curvature, up to the data ends), on uneven knots and with the minimum 4 points.
+TEST(NaturalCubicSpline, NotAKnotReproducesCubics) {
+    auto p = [](double x) { return 0.5 - 1.5 * x + 0.8 * x * x + 0.3 * x * x * x; };
+    auto dp = [](double x) { return -1.5 + 1.6 * x + 0.9 * x * x; };
+    auto ddp = [](double x) { return 1.6 + 1.8 * x; };
+    for (std::vector<double> x : {std::vector<double>{0, 0.4, 1.5, 2}, std::vector<double>{-1, -0.2, 0.3, 1.1, 1.6, 2.9}}) {
+        std::vector<double> y;
+        for (double xi : x) y.push_back(p(xi));
+        NaturalCubicSpline s(x, y, NaturalCubicSpline::EndCondition::NotAKnot);
+        for (double t = x.front(); t <= x.back(); t += 0.05) {
+            EXPECT_NEAR(s.value(t), p(t), 1e-12) << t;
+            EXPECT_NEAR(s.derivative(t, 1), dp(t), 1e-11) << t;
+            EXPECT_NEAR(s.derivative(t, 2), ddp(t), 1e-10) << t;
+        }
+    }
+    EXPECT_THROW(NaturalCubicSpline({0, 1, 2}, {0, 1, 0}, NaturalCubicSpline::EndCondition::NotAKnot),
+                 std::invalid_argument);
+}

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -64,4 +65,20 @@ TEST(StoTable, MalformedFilesNameTheLine) {
     std::ofstream(q) << "time\ta\n0\t1\n";
     EXPECT_THROW(readStoFile(q), InputError);
     EXPECT_THROW(readStoFile(tmp("missing.sto")), InputError);
+}
+
+// NaN ("nan", as OpenSim writes a lost marker): rejected by default, naming
+// the line; kept on request for readers that check only the columns they use.
+TEST(StoTable, NonFiniteValuesRejectedOrKept) {
+    std::string p = tmp("nan.sto");
+    std::ofstream(p) << "x\nversion=1\nendheader\ntime\ta\tb\n0\t1\tnan\n1\t2\t3\n";
+    try {
+        readStoFile(p);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("line 5"), std::string::npos) << e.what();
+    }
+    StoTable kept = readStoFile(p, NonFiniteValues::Keep);
+    EXPECT_TRUE(std::isnan(kept.column("b")[0]));
+    EXPECT_DOUBLE_EQ(kept.column("a")[1], 2);
 }

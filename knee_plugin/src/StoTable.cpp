@@ -69,7 +69,7 @@ void StoTable::write(const std::string& path) const {
     writeTextFileAtomically(path, o.str());
 }
 
-StoTable readStoFile(const std::string& path) {
+StoTable readStoFile(const std::string& path, NonFiniteValues nonFinite) {
     std::ifstream in(path);
     if (!in) throw InputError(path, "", "cannot open the time-series file (does it exist?)");
     std::string line, name;
@@ -112,7 +112,7 @@ StoTable readStoFile(const std::string& path) {
             throw InputError(path, "line " + std::to_string(lineNo),
                              "expected " + std::to_string(labels.size()) + " values, found " + std::to_string(row.size()));
         for (double v : row)
-            if (!std::isfinite(v))
+            if (nonFinite == NonFiniteValues::Reject && !std::isfinite(v))
                 throw InputError(path, "line " + std::to_string(lineNo), "a value that is not a finite number (NaN or infinite)");
         t.appendRow(row[0], std::vector<double>(row.begin() + 1, row.end()));
     }

@@ -47,10 +47,17 @@ private:
     std::vector<std::vector<double>> rows_;
 };
 
+/// What readStoFile does with NaN or infinite values. OpenSim writes "nan" for
+/// a marker it lost; a reader that uses only some columns (CMC targets, external
+/// loads) keeps them and checks the columns it uses, naming column and time.
+enum class NonFiniteValues { Reject, Keep };
+
 /// Read a .sto or .mot file (OpenSim Storage layout, header up to "endheader",
-/// then a label row and numeric rows). The first column is time. Errors are
-/// InputError naming the file and line.
-StoTable readStoFile(const std::string& path);
+/// then a label row and numeric rows). The first column is time. Header lines
+/// other than the name and inDegrees=yes|no (version=, nRows=, nColumns=,
+/// OpenSim's DataRate= ...) are ignored. Errors are InputError naming the file
+/// and line.
+StoTable readStoFile(const std::string& path, NonFiniteValues nonFinite = NonFiniteValues::Reject);
 
 /// Write a text file atomically ("<path>.partial" then rename).
 void writeTextFileAtomically(const std::string& path, const std::string& contents);
