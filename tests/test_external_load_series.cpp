@@ -4,13 +4,19 @@
 // body-frame force turns with a spinning body (closed-form velocity) while a
 // ground-frame one does not; the point of application in either frame gives
 // the torque r x F. Plus the located errors and OpenSim's own gait GRF file.
+#include "kneesim/BodyLoad.h"
 #include "kneesim/ExternalLoadSeries.h"
 #include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+#include "kneesim/ModelFile.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -18,6 +24,20 @@
 using namespace kneesim;
 using SimTK::Vec3;
 namespace fs = std::filesystem;
+
+// Counting allocations, for the hot-path test below: the program's operator
+// new counts while `gCountAllocations` is set (off everywhere else).
+namespace {
+std::atomic<bool> gCountAllocations{false};
+std::atomic<long> gAllocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+    if (gCountAllocations.load(std::memory_order_relaxed)) ++gAllocations;
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 const double kPi = 3.14159265358979323846;
@@ -259,4 +279,63 @@ TEST(ExternalLoadSeries, ReadsTheReferenceGaitForcePlates) {
     EXPECT_NEAR(at.point_m[0], 0.39632176, 1e-9);
     EXPECT_NEAR(at.point_m[2], -0.15973133, 1e-9);
     EXPECT_NEAR(at.torque_Nm[1], -3.11590144, 1e-8);
+}
+
+// The hot path: evaluating the force element (splines, frame changes) makes no
+// heap allocation. Force::calcForceContribution with output vectors already of
+// the right size calls calcForce and nothing that allocates.
+TEST(ExternalLoadSeries, CalcForceDoesNotAllocate) {
+    writeLoads("alloc.sto", [](double t) { return std::vector<double>{t, 1, 2, 0.1, 0, t, 0, 3, 0}; });
+    FreeBody fb;
+    ExternalLoadSeries load(fb.forces, fb.body, tmp("alloc.sto"), allColumns(LoadFrame::Body, LoadFrame::Ground));
+    SimTK::State s = fb.stateAt(0.3, kQuarterTurnZ);
+    SimTK::Vector_<SimTK::SpatialVec> bodyForces(fb.matter.getNumBodies());
+    SimTK::Vector_<Vec3> particleForces(fb.matter.getNumParticles());
+    SimTK::Vector mobilityForces(s.getNU());
+    load.calcForceContribution(s, bodyForces, particleForces, mobilityForces);  // sizes settled
+    gAllocations = 0;
+    gCountAllocations = true;
+    for (int i = 0; i < 100; ++i) load.calcForceContribution(s, bodyForces, particleForces, mobilityForces);
+    gCountAllocations = false;
+    EXPECT_EQ(gAllocations.load(), 0);
+    gCountAllocations = true;  // the counter itself works
+    { std::vector<double> v(10); EXPECT_EQ(v.size(), 10u); }
+    gCountAllocations = false;
+    EXPECT_EQ(gAllocations.load(), 1);
+    // And it computed something: force (0.3, 1, 2) in the body = (-1, 0.3, 2) in ground.
+    EXPECT_LT((bodyForces[fb.body.getMobilizedBodyIndex()][1] - Vec3(-1, 0.3, 2)).norm(), 1e-12);
+}
+
+// On the lower-limb model, through addExternalLoadSeries: a load read from a
+// file (force and point in ground, torque in ground) changes the accelerations
+// exactly as kneesim's BodyLoad does with the same force at the same material
+// point of the tibia (found by Simbody from the ground point) and the same
+// torque. The file ramps from zero at t = 0 s to its full value at t = 1 s, so
+// the state at t = 0 is the unloaded baseline.
+TEST(ExternalLoadSeries, OnAKneeModelBodyMatchesABodyLoad) {
+    KneeModel model(loadModelSpec(std::string(KNEESIM_MODEL_DIR) + "/lower_limb/lower_limb_kinematic.toml"));
+    const Vec3 F_G(20, -50, 10), point_G(0.02, -0.45, 0.01), T_G(0.5, -1, 2);
+    const std::string path = writeLoads("tibia.sto", [&](double t) {
+        return std::vector<double>{F_G[0] * t, F_G[1] * t, F_G[2] * t, point_G[0], point_G[1], point_G[2],
+                                   T_G[0] * t, T_G[1] * t, T_G[2] * t};
+    });
+    addExternalLoadSeries(model, "tibia", path, allColumns(LoadFrame::Ground, LoadFrame::Ground));
+    const BodyLoad& reference = model.addBodyLoad("tibia", "ground");
+    EXPECT_THROW(addExternalLoadSeries(model, "tibai", path, allColumns(LoadFrame::Ground, LoadFrame::Ground)), InputError);
+
+    SimTK::State s = model.initialState();
+    auto udotAt = [&](double t) {
+        s.setTime(t);
+        model.system().realize(s, SimTK::Stage::Acceleration);
+        return SimTK::Vector(s.getUDot());
+    };
+    const SimTK::Vector withSeries = udotAt(1.0);
+    model.system().realize(s, SimTK::Stage::Position);
+    const Vec3 station_B = model.body("tibia").findStationAtGroundPoint(s, point_G);
+    reference.setLoad(s, F_G, station_B, T_G);
+    const SimTK::Vector withBodyLoad = udotAt(0.0);
+    reference.setLoad(s, Vec3(0), Vec3(0), Vec3(0));
+    const SimTK::Vector unloaded = udotAt(0.0);
+    EXPECT_GT((withSeries - unloaded).normInf(), 1.0);  // the load matters
+    EXPECT_LT((withSeries - withBodyLoad).normInf(), 1e-9 * (withSeries - unloaded).normInf());
 }

@@ -1,5 +1,8 @@
 #include "kneesim/ExternalLoadSeries.h"
 
+#include "kneesim/InputError.h"
+#include "kneesim/KneeModel.h"
+
 #include <algorithm>
 #include <array>
 #include <optional>
@@ -90,5 +93,14 @@ const ExternalLoadSeries::Impl& ExternalLoadSeries::impl() const {
 ExternalLoadSample ExternalLoadSeries::sampleAt(double time_s) const { return impl().sampleAt(time_s); }
 double ExternalLoadSeries::startTime_s() const { return impl().startTime_s_; }
 double ExternalLoadSeries::endTime_s() const { return impl().endTime_s_; }
+
+ExternalLoadSeries addExternalLoadSeries(KneeModel& model, const std::string& bodyName, const std::string& path,
+                                         const ExternalLoadColumns& columns, const TimeSeriesOptions& options) {
+    if (!model.hasBody(bodyName))
+        throw InputError(path, "applied to body '" + bodyName + "'", "the model '" + model.spec().name + "' has no body of that name");
+    ExternalLoadSeries load(model.forces(), model.body(bodyName), path, columns, options);
+    model.system().realizeTopology();
+    return load;
+}
 
 }  // namespace kneesim

@@ -19,8 +19,8 @@
 // flag in the file does not apply to loads.
 //
 // Checks and their errors: TimeSeriesColumns.h (file, column and time named).
-// Adding the force to a built system needs realizeTopology() again (KneeModel:
-// call model.system().realizeTopology() before making states).
+// Adding the force to a built system needs realizeTopology() again (with a
+// KneeModel, addExternalLoadSeries below does it).
 #include "kneesim/TimeSeriesColumns.h"
 
 #include <simbody/Simbody.h>
@@ -44,6 +44,8 @@ struct ExternalLoadSample {
     SimTK::Vec3 force_N{0}, point_m{0}, torque_Nm{0};
 };
 
+class KneeModel;
+
 class ExternalLoadSeries : public SimTK::Force::Custom {
 public:
     /// Throws InputError (file, column, time) for a missing column, a span not
@@ -62,5 +64,12 @@ private:
     class Impl;
     const Impl& impl() const;
 };
+
+/// Add a load series to a KneeModel body (OpenSim's applied_to_body) and
+/// re-realize topology: call before making states. The returned handle may be
+/// dropped; the model's force subsystem owns the element. Throws InputError
+/// naming the body if the model has none of that name.
+ExternalLoadSeries addExternalLoadSeries(KneeModel& model, const std::string& bodyName, const std::string& path,
+                                         const ExternalLoadColumns& columns, const TimeSeriesOptions& options = {});
 
 }  // namespace kneesim
