@@ -8,11 +8,13 @@
 // reserves, optimizer), PNG plots, summary.json and summary.md into --out.
 // Exit: 0 done; 1 CMC failed (what was computed is written); 2 bad input.
 #include "kneesim/CmcRecorder.h"
+#include "kneesim/ExternalLoadSeries.h"
 #include "kneesim/InputError.h"
 #include "kneesim/KneeFlexionTask.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/MuscleCmc.h"
 #include "kneesim/StoTable.h"
+#include "kneesim/TrackedTrajectory.h"
 
 #include <CLI/CLI.hpp>
 
@@ -77,6 +79,9 @@ int main(int argc, char** argv) {
     KneeFlexionTaskOptions task;
     MuscleCmcSettings settings;
     bool noPlots = false;
+    std::string targetsFile, loadFile, loadBody = "tibia", loadForce = "load_v", loadPoint = "load_p", loadTorque,
+                loadFrame = "ground";
+    double lowPass_Hz = 0;
     app.add_option("--model", modelFile, "lower-limb model file (TOML)")->capture_default_str();
     app.add_option("--out", outDir, "output directory")->capture_default_str();
     app.add_option("--duration", duration_s, "simulated time (s)")->capture_default_str()->check(CLI::Range(0.01, 600.0));
@@ -89,14 +94,31 @@ int main(int argc, char** argv) {
     app.add_option("--frequency", task.frequency_Hz, "knee flexion frequency (Hz)")->capture_default_str()->check(CLI::Range(0.01, 5.0));
     app.add_option("--ankle", task.ankleAngle_deg, "ankle angle to hold (deg, + dorsiflexion)")->capture_default_str()->check(CLI::Range(-60.0, 40.0));
     app.add_option("--hip-flexion", task.hipFlexion_deg, "hip flexion held (deg)")->capture_default_str()->check(CLI::Range(-30.0, 120.0));
-    app.add_option("--kp", task.kneeKp, "knee Eq 17 position gain (1/s^2)")->capture_default_str()->check(CLI::PositiveNumber);
-    app.add_option("--kv", task.kneeKv, "knee Eq 17 speed gain (1/s)")->capture_default_str()->check(CLI::PositiveNumber);
-    app.add_option("--ankle-kp", task.ankleKp, "ankle position gain (1/s^2)")->capture_default_str()->check(CLI::PositiveNumber);
-    app.add_option("--ankle-kv", task.ankleKv, "ankle speed gain (1/s)")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--kp", task.kneeKp, "knee Eq 17 position gain (1/s^2)")->capture_default_str()->check(CLI::Range(1e-9, 1e9));
+    app.add_option("--kv", task.kneeKv, "knee Eq 17 speed gain (1/s)")->capture_default_str()->check(CLI::Range(1e-9, 1e9));
+    app.add_option("--ankle-kp", task.ankleKp, "ankle position gain (1/s^2)")->capture_default_str()->check(CLI::Range(1e-9, 1e9));
+    app.add_option("--ankle-kv", task.ankleKv, "ankle speed gain (1/s)")->capture_default_str()->check(CLI::Range(1e-9, 1e9));
     app.add_option("--reserve", task.reserveOptimalForce_Nm, "reserve torque per unit control (N m); 0: no reserves")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--targets", targetsFile,
+                   "OpenSim .sto/.mot whose knee_flexion and/or ankle_angle columns replace the task's targets "
+                   "(must cover 0 to --duration)")->check(CLI::ExistingFile);
+    app.add_option("--low-pass", lowPass_Hz, "zero-lag low-pass cutoff for --targets (Hz; 0: none)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--external-load", loadFile, "OpenSim-style load file (.sto/.mot): force, point, torque columns")
+        ->check(CLI::ExistingFile);
+    app.add_option("--load-body", loadBody, "body the external load acts on")->capture_default_str();
+    app.add_option("--load-force", loadForce, "force column prefix (<prefix>x, y, z; N)")->capture_default_str();
+    app.add_option("--load-point", loadPoint, "point column prefix (<prefix>x, y, z; m); empty: body origin")->capture_default_str();
+    app.add_option("--load-torque", loadTorque, "torque column prefix (<prefix>x, y, z; N m); empty: none");
+    app.add_option("--load-frame", loadFrame, "frame of force, point and torque: ground or body")
+        ->capture_default_str()->check(CLI::IsMember({"ground", "body"}));
     app.add_flag("--no-plots", noPlots, "skip the PNG plots");
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;  // --help is not an error; bad options are (exit 2, as bad files)
+    }
     if (task.minFlexion_deg >= task.maxFlexion_deg) {
         std::cerr << "error: --min-flexion (" << task.minFlexion_deg << ") must be below --max-flexion ("
                   << task.maxFlexion_deg << ")\n";
@@ -110,6 +132,35 @@ int main(int argc, char** argv) {
     try {
         model = std::make_unique<KneeModel>(loadModelSpec(modelFile));
         std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(*model, task);
+        if (!targetsFile.empty()) {
+            // Columns named like the tracked coordinates replace their targets.
+            const StoTable header = readStoFile(targetsFile, NonFiniteValues::Keep);
+            std::vector<CoordinateColumn> cols;
+            for (const MuscleCmcTarget& t : targets)
+                for (const std::string& l : header.labels())
+                    if (l == t.coordinate)
+                        cols.push_back({l, model->findCoordinate(l).rotational ? CoordinateKind::Rotational
+                                                                               : CoordinateKind::Translational});
+            if (cols.empty())
+                throw InputError(targetsFile, "column labels", "no column named knee_flexion or ankle_angle");
+            TimeSeriesOptions to;
+            to.requiredSpan = TimeSpan{0.0, duration_s};
+            to.lowPassCutoff_Hz = lowPass_Hz;
+            const TrackedTrajectory tr(targetsFile, cols, to);
+            for (MuscleCmcTarget& t : targets)
+                for (const CoordinateColumn& c : cols)
+                    if (c.label == t.coordinate) t.trajectory = tr.target(c.label);
+        }
+        if (!loadFile.empty()) {
+            ExternalLoadColumns lc;
+            lc.forceIdentifier = loadForce;
+            lc.pointIdentifier = loadPoint;
+            lc.torqueIdentifier = loadTorque;
+            lc.forceExpressedIn = lc.pointExpressedIn = loadFrame == "body" ? LoadFrame::Body : LoadFrame::Ground;
+            TimeSeriesOptions lo;
+            lo.requiredSpan = TimeSpan{0.0, duration_s};
+            addExternalLoadSeries(*model, loadBody, loadFile, lc, lo);
+        }
         cmc = std::make_unique<MuscleCmc>(*model, std::move(targets), settings);
         s = kneeFlexionTaskInitialState(*model, task);
     } catch (const InputError& e) {
@@ -148,7 +199,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
     }
     const std::vector<CmcTrackingSummary> sum = rec.summarize(0.0);
-    for (const auto& x : sum)
+    if (rec.numWindows() > 0)
+        for (const auto& x : sum)
         std::printf("%-16s mean abs error %.3f %s, max %.3f; reserve max %.3f %s\n", x.coordinate.c_str(),
                     x.meanAbsError, x.rotational ? "deg" : "m", x.maxAbsError, x.maxAbsReserve,
                     x.rotational ? "N m" : "N");

@@ -76,6 +76,12 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
     R_.resize(K, K);
 }
 
+std::string MuscleCmc::reserveHint() const {
+    for (const MuscleCmcTarget& t : targets_)
+        if (t.reserveOptimalForce > 0) return "";
+    return " (there are no reserve actuators: the muscles alone cannot produce the desired accelerations)";
+}
+
 void MuscleCmc::linearize(const SimTK::State& s) {
     const SimTK::MultibodySystem& system = model_.system();
     const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
@@ -167,9 +173,7 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     w.optimizerSuccess = r.success;
     w.optimizerIterations = r.iterations;
     w.constraintViolation = r.constraintViolation;
-    if (!r.success)
-        throw MuscleCmcError(t, "static optimization: " + r.status +
-                                    (K > 0 && targets_[0].reserveOptimalForce == 0 ? " (no reserve actuators)" : ""));
+    if (!r.success) throw MuscleCmcError(t, "static optimization: " + r.status + reserveHint());
     // 4. Excitations that deliver the optimal forces at t + T.
     w.saturatedMuscles = 0;
     for (int m = 0; m < M; ++m) {
@@ -215,7 +219,7 @@ void MuscleCmc::initializeActivations(SimTK::State& s) {
         for (int k = 0; k < K; ++k)
             for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
         const StaticOptimizationResult r = optimizer_.solve(problem_);
-        if (!r.success) throw MuscleCmcError(s.getTime(), "initial static optimization: " + r.status);
+        if (!r.success) throw MuscleCmcError(s.getTime(), "initial static optimization: " + r.status + reserveHint());
         for (int m = 0; m < M; ++m) {
             model_.muscle(m).setActivation(s, r.x[m]);
             model_.muscle(m).setExcitation(s, r.x[m]);

@@ -113,6 +113,7 @@ public:
 
 private:
     void linearize(const SimTK::State& s);
+    std::string reserveHint() const;
     void integrateWindow(SimTK::State& s, double t1);
 
     KneeModel& model_;

@@ -1,0 +1,116 @@
+// Bad input to CMC (library and the kneesim-cmc program): each names the input
+// and, where there is one, the time; the program exits non-zero and keeps what
+// it computed.
+#include "kneesim/InputError.h"
+#include "kneesim/KneeFlexionTask.h"
+#include "kneesim/ModelFile.h"
+#include "kneesim/MuscleCmc.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+using namespace kneesim;
+
+namespace {
+const std::string kModel = std::string(KNEESIM_MODEL_DIR) + "/lower_limb/lower_limb.toml";
+const std::string kProgram = std::string(KNEESIM_SCENARIO_DIR) + "/kneesim-cmc";
+const std::string kTmp = std::string(KNEESIM_TEST_TMP_DIR) + "/cmc_inputs";
+
+struct Result {
+    int exitCode;
+    std::string output;
+};
+Result runProgram(const std::string& args) {
+    std::filesystem::create_directories(kTmp);
+    const std::string log = kTmp + "/out.txt";
+    const int rc = std::system((kProgram + " " + args + " --no-plots > " + log + " 2>&1").c_str());
+    std::ifstream f(log);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+}
+std::string writeKneeTargets(const std::string& name, double duration_s, int nanRow) {
+    std::filesystem::create_directories(kTmp);
+    const std::string p = kTmp + "/" + name;
+    std::ofstream f(p);
+    f << "targets\nversion=1\ninDegrees=yes\nendheader\ntime\tknee_flexion\n";
+    for (int i = 0; i * 0.01 <= duration_s + 1e-9; ++i) {
+        f << i * 0.01 << "\t";
+        if (i == nanRow) f << "nan\n";
+        else f << 25 - 20 * std::cos(SimTK::Pi * i * 0.01) << "\n";
+    }
+    return p;
+}
+}  // namespace
+
+TEST(MuscleCmcInputs, UnknownCoordinateNamesTheModelAndListsTheCoordinates) {
+    KneeModel model(loadModelSpec(kModel));
+    MuscleCmcTarget t;
+    t.coordinate = "knee_angle_r";  // OpenSim's name, not this model's
+    t.trajectory = std::make_shared<SimTK::Function::Constant>(0.0, 1);
+    try {
+        MuscleCmc cmc(model, {t});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("lower_limb.toml"), std::string::npos) << w;
+        EXPECT_NE(w.find("knee_angle_r"), std::string::npos) << w;
+        EXPECT_NE(w.find("knee_flexion"), std::string::npos) << w;  // the list of what exists
+    }
+}
+
+TEST(MuscleCmcInputs, NonPositiveGainsAreRefused) {
+    KneeModel model(loadModelSpec(kModel));
+    MuscleCmcTarget t;
+    t.coordinate = "knee_flexion";
+    t.trajectory = std::make_shared<SimTK::Function::Constant>(0.0, 1);
+    t.kp = 0;
+    try {
+        MuscleCmc cmc(model, {t});
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("knee_flexion"), std::string::npos) << e.what();
+    }
+}
+
+TEST(MuscleCmcInputs, ProgramRejectsAShortOrNaNTimeSeriesAndBadGains) {
+    const Result shortSeries = runProgram("--duration 2 --targets " + writeKneeTargets("short.mot", 1.0, -1) +
+                                          " --out " + kTmp + "/short");
+    EXPECT_EQ(shortSeries.exitCode, 2) << shortSeries.output;
+    EXPECT_NE(shortSeries.output.find("short.mot"), std::string::npos) << shortSeries.output;
+    EXPECT_NE(shortSeries.output.find("2 s"), std::string::npos) << shortSeries.output;
+
+    const Result nan = runProgram("--duration 1 --targets " + writeKneeTargets("nan.mot", 1.0, 50) + " --out " +
+                                  kTmp + "/nan");
+    EXPECT_EQ(nan.exitCode, 2) << nan.output;
+    EXPECT_NE(nan.output.find("knee_flexion"), std::string::npos) << nan.output;
+    EXPECT_NE(nan.output.find("0.5 s"), std::string::npos) << nan.output;
+
+    const Result gains = runProgram("--kp -5 --out " + kTmp + "/gains");
+    EXPECT_EQ(gains.exitCode, 2) << gains.output;
+    EXPECT_NE(gains.output.find("--kp"), std::string::npos) << gains.output;
+}
+
+TEST(MuscleCmcInputs, AnInfeasibleWindowWithoutReservesFailsWithItsTimeAndKeepsTheResults) {
+    // Plain capacities and no reserves: nothing extends the knee (the vastii act
+    // on the patella only), so the optimization is infeasible at once.
+    const std::string out = kTmp + "/infeasible";
+    std::filesystem::remove_all(out);
+    const Result r = runProgram("--capacity plain --reserve 0 --duration 0.5 --out " + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("t = 0 s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("infeasible"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("no reserve actuators"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(out + "/summary.md"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/tracking.sto"));
+    std::ifstream md(out + "/summary.md");
+    std::stringstream ss;
+    ss << md.rdbuf();
+    EXPECT_NE(ss.str().find("FAILED"), std::string::npos);
+}
