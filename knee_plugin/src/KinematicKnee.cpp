@@ -28,14 +28,13 @@ private:
     double ty0_;
 };
 
-/// Table columns as functions of q = extension = -flexion (ascending q).
-NaturalCubicSpline ofExtension(const std::vector<double>& flexion, const std::vector<double>& y) {
-    std::vector<double> q(flexion.rbegin(), flexion.rend()), v(y.rbegin(), y.rend());
+}  // namespace
+
+NaturalCubicSpline kinematicKneeSplineOfExtension(const std::vector<double>& flexion_rad, const std::vector<double>& y) {
+    std::vector<double> q(flexion_rad.rbegin(), flexion_rad.rend()), v(y.rbegin(), y.rend());
     for (double& e : q) e = -e;
     return NaturalCubicSpline(q, v);
 }
-
-}  // namespace
 
 KinematicKneeTable loadKinematicKneeTable(const std::string& csvPath) {
     CsvTable t = readCsvTable(csvPath);
@@ -65,11 +64,11 @@ SimTK::MobilizedBody::FunctionBased KinematicKnee::create(SimTK::MobilizedBody& 
     // of the femur (parent) frame.
     std::vector<const Function*> f = {
         new Function::Linear(identity),                                    // about z: extension = q
-        new NaturalCubicSpline(ofExtension(k.flexion_rad, k.adduction_rad)),         // about x
-        new NaturalCubicSpline(ofExtension(k.flexion_rad, k.internalRotation_rad)),  // about y
-        new NaturalCubicSpline(ofExtension(k.flexion_rad, k.tx_m)),
-        new NaturalCubicSpline(ofExtension(k.flexion_rad, k.ty_m)),
-        new NaturalCubicSpline(ofExtension(k.flexion_rad, k.tz_m))};
+        new NaturalCubicSpline(kinematicKneeSplineOfExtension(k.flexion_rad, k.adduction_rad)),         // about x
+        new NaturalCubicSpline(kinematicKneeSplineOfExtension(k.flexion_rad, k.internalRotation_rad)),  // about y
+        new NaturalCubicSpline(kinematicKneeSplineOfExtension(k.flexion_rad, k.tx_m)),
+        new NaturalCubicSpline(kinematicKneeSplineOfExtension(k.flexion_rad, k.ty_m)),
+        new NaturalCubicSpline(kinematicKneeSplineOfExtension(k.flexion_rad, k.tz_m))};
     std::vector<std::vector<int>> coords(6, std::vector<int>(1, 0));
     std::vector<SimTK::Vec3> axes = {SimTK::Vec3(0, 0, 1), SimTK::Vec3(1, 0, 0), SimTK::Vec3(0, 1, 0),
                                      SimTK::Vec3(1, 0, 0), SimTK::Vec3(0, 1, 0), SimTK::Vec3(0, 0, 1)};
@@ -81,7 +80,7 @@ void KinematicKnee::couplePatella(SimTK::SimbodyMatterSubsystem& matter, const S
                                   double patellaTy0_m) {
     std::vector<SimTK::MobilizedBodyIndex> bodies = {knee.getMobilizedBodyIndex(), patella.getMobilizedBodyIndex()};
     std::vector<SimTK::MobilizerQIndex> q = {SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)};
-    SimTK::Constraint::CoordinateCoupler(matter, new PatellaCoupling(ofExtension(k.flexion_rad, k.patellaTy_m), patellaTy0_m),
+    SimTK::Constraint::CoordinateCoupler(matter, new PatellaCoupling(kinematicKneeSplineOfExtension(k.flexion_rad, k.patellaTy_m), patellaTy0_m),
                                          bodies, q);
 }
 

@@ -241,6 +241,7 @@ void KneeModel::holdMobilizer(const std::string& bodyName) {
 
 bool KneeModel::addKinematicKneeConstraints() {
     if (!hasTibiofemoralJoint()) return false;
+    if (hasKinematicKneeConstraints()) return true;  // one set per model (e.g. two AccelerationCapacity objects)
     // Rod length from the reference configuration (the tendon's reference
     // length); only its acceleration-level equation is ever used. Measured
     // before any constraint is added (that changes the topology).

@@ -10,6 +10,8 @@
 // this one too. Built as a FunctionBased mobilizer (natural cubic splines of q);
 // the patella, on its own path mobilizer, is tied to flexion by a
 // CoordinateCoupler constraint: q_patella = patella_ty(flexion) - ty0.
+#include "kneesim/NaturalCubicSpline.h"
+
 #include <simbody/Simbody.h>
 
 #include <string>
@@ -21,6 +23,12 @@ struct KinematicKneeTable {
     std::string source;
     std::vector<double> flexion_rad, adduction_rad, internalRotation_rad, tx_m, ty_m, tz_m, patellaTy_m;
 };
+
+/// One table column as a spline of the mobilizer coordinate q = extension =
+/// -flexion (ascending q), the form the kinematic knee's functions take; its
+/// derivative is d y / d extension = -(d y / d flexion).
+NaturalCubicSpline kinematicKneeSplineOfExtension(const std::vector<double>& flexion_rad,
+                                                  const std::vector<double>& y);
 
 /// Read and check the table (>= 4 rows, strictly increasing flexion); InputError
 /// naming the file otherwise.

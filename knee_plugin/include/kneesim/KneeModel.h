@@ -96,13 +96,16 @@ public:
     /// patellar tendon ('patlig' bundle) held at its length by a rod, so a
     /// quadriceps force on the patella reaches the tibia instantly. Created
     /// disabled (call before making states; re-realizes topology); a 6-dof knee
-    /// only. Returns false if the model has no 6-dof knee.
+    /// only. Returns false if the model has no 6-dof knee. Adds them once: later
+    /// calls return true without adding duplicates (which would be redundant).
     bool addKinematicKneeConstraints();
     /// Enable or disable them in a State (an Instance-stage change). Only for
     /// acceleration-level questions (capacities): the State's positions need not
     /// satisfy the rod, so never integrate with them enabled.
     void setKinematicKneeConstraintsEnabled(SimTK::State& s, bool enabled) const;
     bool hasKinematicKneeConstraints() const { return !kneeConstraints_.empty(); }
+    /// Their handles (empty until added), e.g. to enable them on a State copy.
+    const std::vector<SimTK::Constraint>& kinematicKneeConstraints() const { return kneeConstraints_; }
 
     /// q indices of the coordinates that are free in a laxity test at a fixed
     /// flexion: the five secondary tibiofemoral coordinates and the patella.
