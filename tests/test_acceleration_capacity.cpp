@@ -361,9 +361,10 @@ TEST(AccelerationCapacity, ComputeAllocatesOnlyInsideSimbodysOperators) {
             else k.disable(x);
         }
         six.system().realize(x, SimTK::Stage::Velocity);
-        // A new window: the posture moves on (the caller's integrator advanced it).
+        // A new window: the posture moves on (the caller's integrator advanced it
+        // and, as CMC does, realized it through Dynamics).
         s.updQ()[six.extensionQ(s)] -= 0.01;
-        six.system().realize(s, SimTK::Stage::Velocity);
+        six.system().realize(s, SimTK::Stage::Dynamics);
         SimTK::State& y = mode == Mode::Plain ? s : x;
         if (mode != Mode::Plain) {
             x.setTime(s.getTime());
@@ -389,8 +390,8 @@ TEST(AccelerationCapacity, ComputeAllocatesOnlyInsideSimbodysOperators) {
         for (size_t k = 0; k < tracked.size(); ++k) matter.multiplyBySystemJacobian(y, u, ju);
         g_countAllocations = false;
         const long simbody = g_allocations.load();
-        if (mode == Mode::Plain) s = sBefore;  // compute() must find s un-realized beyond Velocity, as y was
-        six.system().realize(s, SimTK::Stage::Velocity);
+        if (mode == Mode::Plain) s = sBefore;  // compute() must meet s as y was before the count
+        six.system().realize(s, SimTK::Stage::Dynamics);
         g_allocations = 0;
         g_countAllocations = true;
         cap.compute(s, tracked, mode, c);

@@ -64,7 +64,9 @@ void AccelerationCapacity::compute(const SimTK::State& s, const std::vector<SimT
                                    SimTK::Matrix& capacity) const {
     const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
     const SimTK::State& st = stateFor(s, mode);
-    model_.system().realize(st, SimTK::Stage::Velocity);  // calcG's stage; nothing below reads u
+    // Velocity is calcG's stage (nothing below reads u); the caller's own State
+    // goes to Dynamics as it always did here (free when it is there already).
+    model_.system().realize(st, &st == &s ? SimTK::Stage::Dynamics : SimTK::Stage::Velocity);
     Workspace& w = *ws_;
     w.response.update(matter, st, tracked);
     const int nm = model_.getNumMuscles(), nt = int(tracked.size());

@@ -18,7 +18,8 @@
 // computeReference() is the direct form, one calcAcceleration per muscle minus
 // the zero-force response; the two agree to 1e-12 relative
 // (tests/test_acceleration_capacity.cpp). 44 muscles, one tracked coordinate:
-// 0.18 ms instead of 5.8 ms with the knee constraints (tests/bench_*).
+// ~0.16 ms instead of ~5.3 ms with the knee constraints
+// (tests/bench_acceleration_capacity.cpp).
 //
 // Modes (the seed's reason for modifying CMC: "a change in vastii force will not
 // affect patellar tendon loading instantaneously, since the ligament must first
@@ -35,7 +36,7 @@
 //  - KneeCoupled: PassivePathKneeCoupling enabled instead (needs the table at
 //    construction): the secondary speeds and the patella move with the flexion
 //    speed along the kinematic-knee table's passive path,
-//      u_i = (d q_i / d extension)(q_e) u_e,
+//      u_i = (d q_i / d extension)(q_e) u_e = (d q_i / d flexion) * flexion speed,
 //    so the capacities are those of that kinematic knee at the same posture:
 //    the same velocity Jacobian, equal to rounding when the posture is on the
 //    table's path (the issue asked for 10 %).
@@ -65,13 +66,15 @@ public:
     AccelerationCapacity(const AccelerationCapacity& other);
     ~AccelerationCapacity();
 
-    /// capacity is resized to tracked.size() x numMuscles. Not thread-safe (the
-    /// workspaces are the object's): one AccelerationCapacity per thread. `s` is realized to
-    /// Velocity here if it is not yet. The constrained modes work on an internal
-    /// State copy, so `s` is never changed. No allocation after the first call
-    /// as long as sizes and s's Instance-stage settings stay the same, other
-    /// than inside Simbody's operators (realize, calcMInv, calcG), which
-    /// allocate temporaries of their own (~300 per call, vs ~19000 before).
+    /// capacity is resized to tracked.size() x numMuscles. Mode::Plain (or a
+    /// model without a 6-dof knee) realizes `s` to Dynamics here if it is not
+    /// yet, as before; the constrained modes realize `s` to Instance only and
+    /// work on an internal State copy, so `s` is never changed otherwise.
+    /// No allocation after the first call as long as sizes and s's
+    /// Instance-stage settings stay the same, other than inside Simbody's
+    /// operators (realize, calcMInv, calcG), which allocate temporaries of
+    /// their own (~260-320 per call; the reference path ~11000-19000). Not
+    /// thread-safe (the workspaces are the object's): one object per thread.
     void compute(const SimTK::State& s, const std::vector<SimTK::UIndex>& tracked, Mode mode,
                  SimTK::Matrix& capacity) const;
 
