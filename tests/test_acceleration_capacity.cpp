@@ -27,7 +27,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 
 using namespace kneesim;
 
@@ -317,22 +316,19 @@ TEST(AccelerationCapacity, FollowsTheCallersConstraintsLocksAndRedundancy) {
     }
 }
 
-// Heap allocations, counted while g_countAllocations is set (this replaces the
-// global operator new for the whole test binary; it only adds a counter).
+// Heap allocations, counted while g_countAllocations is set. Counted at malloc
+// (forwarding to glibc's own __libc_malloc, so free and realloc stay glibc's)
+// rather than by replacing operator new, which another test file of this
+// binary may do: operator new calls malloc either way.
 namespace {
 std::atomic<bool> g_countAllocations{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
-void* operator new(std::size_t n) {
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t n) noexcept {
     if (g_countAllocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
+    return __libc_malloc(n);
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 // compute() itself allocates nothing once its workspaces are sized: every heap
 // allocation left in a call is inside the Simbody 3.7 operators it uses
