@@ -10,6 +10,7 @@
 #include "kneesim/CmcRecorder.h"
 #include "kneesim/ExternalLoadSeries.h"
 #include "kneesim/InputError.h"
+#include "kneesim/KinematicKnee.h"
 #include "kneesim/KneeFlexionTask.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/MuscleCmc.h"
@@ -85,8 +86,13 @@ int main(int argc, char** argv) {
     app.add_option("--model", modelFile, "lower-limb model file (TOML)")->capture_default_str();
     app.add_option("--out", outDir, "output directory")->capture_default_str();
     app.add_option("--duration", duration_s, "simulated time (s)")->capture_default_str()->check(CLI::Range(0.01, 600.0));
-    app.add_option("--capacity", mode, "acceleration capacities: constrained (the seed's), plain")
-        ->capture_default_str()->check(CLI::IsMember({"constrained", "plain"}));
+    std::string passivePathFile = defaultModelDirectory() + "/lower_limb/kinematic_knee.csv";
+    app.add_option("--capacity", mode,
+                   "acceleration capacities: constrained (the seed's: secondary knee speeds held, patellar tendon "
+                   "rigid), coupled (secondary knee coordinates follow --passive-path), plain (no constraints)")
+        ->capture_default_str()->check(CLI::IsMember({"constrained", "coupled", "plain"}));
+    app.add_option("--passive-path", passivePathFile, "kinematic-knee table for --capacity coupled")
+        ->capture_default_str();
     app.add_option("--window", settings.window_s, "control window T (s)")->capture_default_str()->check(CLI::Range(1e-4, 0.1));
     app.add_option("--accuracy", settings.integratorAccuracy, "integrator accuracy")->capture_default_str()->check(CLI::Range(1e-10, 1e-1));
     app.add_option("--min-flexion", task.minFlexion_deg, "knee flexion minimum (deg)")->capture_default_str()->check(CLI::Range(0.0, 120.0));
@@ -124,13 +130,17 @@ int main(int argc, char** argv) {
                   << task.maxFlexion_deg << ")\n";
         return 2;
     }
-    settings.capacityMode = mode == "plain" ? AccelerationCapacity::Mode::Plain : AccelerationCapacity::Mode::KneeConstrained;
+    settings.capacityMode = mode == "plain"     ? AccelerationCapacity::Mode::Plain
+                            : mode == "coupled" ? AccelerationCapacity::Mode::KneeCoupled
+                                                : AccelerationCapacity::Mode::KneeConstrained;
 
     std::unique_ptr<KneeModel> model;
     std::unique_ptr<MuscleCmc> cmc;
     SimTK::State s;
     try {
         model = std::make_unique<KneeModel>(loadModelSpec(modelFile));
+        if (mode == "coupled")
+            settings.passivePath = std::make_shared<KinematicKneeTable>(loadKinematicKneeTable(passivePathFile));
         std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(*model, task);
         if (!targetsFile.empty()) {
             // Columns named like the tracked coordinates replace their targets.

@@ -19,7 +19,12 @@ MuscleCmcError::MuscleCmcError(double time, const std::string& cause)
       time_(time) {}
 
 MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, MuscleCmcSettings settings)
-    : model_(model), targets_(std::move(targets)), settings_(settings), capacity_(model) {
+    : model_(model),
+      targets_(std::move(targets)),
+      settings_(settings),
+      capacity_(settings.passivePath ? AccelerationCapacity(model, *settings.passivePath) : AccelerationCapacity(model)) {
+    if (settings_.capacityMode == AccelerationCapacity::Mode::KneeCoupled && !settings_.passivePath)
+        throw std::invalid_argument("CMC: the coupled capacity mode needs the knee's passive path (a kinematic-knee table)");
     if (targets_.empty()) throw std::invalid_argument("CMC: no tracked coordinates");
     if (!(settings_.window_s > 0)) throw std::invalid_argument("CMC: the window length must be positive");
     if (model_.getNumMuscles() == 0) throw std::invalid_argument("CMC: the model has no muscles");
@@ -94,7 +99,10 @@ void MuscleCmc::linearize(const SimTK::State& s) {
     // it is, reserves off; then the muscles' current tendon forces taken out
     // through their capacities (linear in the forces).
     work_ = s;
-    if (settings_.capacityMode != AccelerationCapacity::Mode::Plain) model_.setKinematicKneeConstraintsEnabled(work_, true);
+    if (settings_.capacityMode == AccelerationCapacity::Mode::KneeConstrained)
+        model_.setKinematicKneeConstraintsEnabled(work_, true);
+    if (settings_.capacityMode == AccelerationCapacity::Mode::KneeCoupled)
+        for (const SimTK::Constraint& c : capacity_.kneeCouplingConstraints()) c.enable(work_);
     for (const auto& r : reserves_) r.setForce(work_, 0.0);
     system.realize(work_, SimTK::Stage::Acceleration);
     const int M = model_.getNumMuscles(), K = int(coords_.size());

@@ -23,6 +23,7 @@
 // Reserve actuators (ideal torques on the tracked coordinates) are optional;
 // their use is recorded in every window.
 #include "kneesim/AccelerationCapacity.h"
+#include "kneesim/KinematicKnee.h"
 #include "kneesim/KneeModel.h"
 #include "kneesim/StaticOptimizer.h"
 
@@ -51,6 +52,9 @@ struct MuscleCmcSettings {
     double window_s = 0.01;
     double integratorAccuracy = 1e-4;
     AccelerationCapacity::Mode capacityMode = AccelerationCapacity::Mode::KneeConstrained;
+    /// The knee's passive path (secondary coordinates and patella against
+    /// flexion) for Mode::KneeCoupled; required in that mode.
+    std::shared_ptr<const KinematicKneeTable> passivePath;
     double reserveWeight = 1.0;        ///< vs muscle weights normalised to a mean of 1
     double reserveControlBound = 1e4;  ///< |r| <= this
     /// initializeActivations() also puts the 6-dof knee's secondary coordinates
