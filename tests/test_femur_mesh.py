@@ -157,7 +157,7 @@ def main():
     # ---- outward normals
     cF = tv.mean(axis=1)
     under = (cF[:, 1] < -0.401) & (np.abs(np.abs(cF[:, 2]) - 0.021) < 0.006) & \
-            (np.abs(cF[:, 0] - 0.005) < 0.008)
+            (np.abs(cF[:, 0] + 0.004) < 0.008)   # around the extension contacts (x_F ~ -0.004)
     check("normals under the condyles face -y (toward the tibia)",
           under.sum() > 20 and nrm[under, 1].max() < -0.85,
           "%d triangles, max n_y %.3f" % (under.sum(), nrm[under, 1].max()))
@@ -171,7 +171,7 @@ def main():
           post.sum() > 50 and nrm[post, 0].max() < 0.0, "%d triangles" % post.sum())
     # every facet faces away from the bone: away from the knee centre in the
     # sagittal plane (the profile is star-shaped about it)
-    ctr = np.array([0.004, -0.381])
+    ctr = np.array([-0.005, -0.381])   # moved with the mesh (FEMUR_MESH.md, revision 2)
     radial = cF[:, :2] - ctr
     check("every facet faces away from the bone (sagittal radial test)",
           np.all(np.einsum("ij,ij->i", radial, nrm[:, :2]) > 0))

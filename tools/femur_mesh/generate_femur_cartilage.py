@@ -36,9 +36,36 @@ import numpy as np
 # the distal condyles touch them there (femur y = -0.424 at full extension).
 PLATEAU_Y_T = -0.020
 # Local design frame L: femur-frame axes, origin at the knee centre
-# O_L = (0, -0.401, -0.001) m in the femur frame: 23 mm above the distal
+# O_L = (-0.009, -0.401, -0.001) m in the femur frame: 23 mm above the distal
 # condyles, in the tibia-origin sagittal plane (tibia origin at z = -0.001).
-O_L = np.array([0.0, -0.401, -0.001])
+#
+# AP placement (O_L x = -0.009, i.e. the whole sheet 9 mm posterior of the
+# first design at x = 0; shape unchanged). The sheet's shape matches the Lenhart
+# 2015 MRI cartilage (posterior condyles: circles of r = 19.8 mm whose centres
+# lie 23-24 mm above the distal surface in both meshes), but nothing in the seed
+# fixes where the condyles sit relative to its Table 2 attachments. What does:
+#  - the flexion (posterior-condyle) axis passes through the epicondyles
+#    (Churchill 1998, Hollister 1993), and the LCL's femoral attachment lies
+#    3.1 mm posterior and 1.4 mm proximal of the lateral epicondyle (LaPrade
+#    2003, the seed's source for the posterolateral corner). Table 2 puts the
+#    LCL at x = -0.0157, so the lateral posterior-condyle centre belongs at
+#    x ~ -0.0126; at x = 0 it was at -0.0038 (8.8 mm too anterior), here -0.0128.
+#  - with the condyles too far anterior the posterior condyles sat ~5 mm too
+#    close to the plateaus in flexion (a flexion gap smaller than the extension
+#    gap): the knee "sank" in flexion, the PCL, collaterals and capsule went
+#    slack together and the knee floated (posterior drawer ~16 mm, internal
+#    rotation up to 64 deg, no varus/valgus equilibrium at 75 deg). Moving the
+#    sheet back by d widens the flexion gap by d sin(flexion) and leaves the
+#    extension contact (the reference configuration) unchanged.
+#  - checks of the result against the seed (kneesim-laxity): the PCL becomes
+#    taut at ~30 deg of passive flexion (seed Chapter 4: "The PCL became taut at
+#    about 30 deg of knee flexion"), the largest passive strain is in pPCL (seed:
+#    12 % in pPCL), the ACL stays nearly isometric.
+# The medial side is a compromise: Table 2's epicondylar attachments are 14 mm
+# apart in AP (sMCL x ~ -0.002, LCL -0.0157), so one straight flexion axis
+# cannot sit at both; moving the medial condyle less than the lateral made the
+# PCL slack again and the knee laxer (tried: see FEMUR_MESH.md).
+O_L = np.array([-0.009, -0.401, -0.001])
 TIBIA_ORIGIN_F = np.array([0.0, -0.404, -0.001])
 
 # --------------------------------------------------------- medio-lateral ---
