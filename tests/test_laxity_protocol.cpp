@@ -1,14 +1,19 @@
-// The Chapter 3 laxity protocols as physics: ACL deficiency, primary restraints,
-// load-displacement shape, solver-setting independence, and bad input.
+// The Chapter 3 laxity protocols as physics: ACL deficiency, primary restraints
+// (Table 6), load-displacement shape, solver-setting independence, plausibility
+// against the seed's literature, passive flexion (PCL tightening), and bad input.
+// Each check can fail; none compares against numbers this model produced.
 #include "kneesim/InputError.h"
 #include "kneesim/LaxityProtocol.h"
 #include "kneesim/ModelFile.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
+#include <utility>
 
 using namespace kneesim;
 
@@ -21,14 +26,30 @@ LaxityRig& intactRig() {
     return rig;
 }
 
+// Intact-knee curves with default options, computed once per (test, angle):
+// the whole seed set is ~1 s, and several tests below read the same curves.
+const LoadCurve& intactCurve(LaxityTest t, double angle_deg) {
+    static std::map<std::pair<int, double>, LoadCurve> cache;
+    const auto key = std::make_pair(int(t), angle_deg);
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, intactRig().runLoadTest(t, angle_deg, LaxityOptions{})).first;
+    return it->second;
+}
+
 bool isAcl(const std::string& b) { return b == "aACL" || b == "pACL"; }
 bool isPcl(const std::string& b) { return b == "aPCL" || b == "pPCL"; }
+
+double peakLoad(LaxityTest t) {
+    const LaxityOptions o;
+    return t == LaxityTest::AnteriorPosterior ? o.apPeakForce_N
+         : t == LaxityTest::InternalExternal ? o.iePeakTorque_Nm : o.vvPeakTorque_Nm;
+}
 
 }  // namespace
 
 TEST(LaxityProtocol, RemovingTheAclAtLeastDoublesAnteriorTranslationAt30) {
     LaxityOptions o;
-    LoadCurve intact = intactRig().runLoadTest(LaxityTest::AnteriorPosterior, 30, o);
+    const LoadCurve& intact = intactCurve(LaxityTest::AnteriorPosterior, 30);
     ModelSpec def = loadModelSpec(kKnee);
     removeLigament(def, "aACL", "test");
     removeLigament(def, "pACL", "test");
@@ -37,57 +58,143 @@ TEST(LaxityProtocol, RemovingTheAclAtLeastDoublesAnteriorTranslationAt30) {
     ASSERT_TRUE(intact.ok) << intact.failure;
     ASSERT_TRUE(deficient.ok) << deficient.failure;
     EXPECT_GE(deficient.peakDisplacement(+1), 2.0 * intact.peakDisplacement(+1));
+    // The ACL does not restrain posterior translation: "nearly unchanged" = 10 %.
     EXPECT_NEAR(deficient.peakDisplacement(-1), intact.peakDisplacement(-1),
                 0.1 * std::abs(intact.peakDisplacement(-1)));
 }
 
+// Table 6: the ACL is the primary anterior restraint (literature: both bundles
+// in extension, the anteromedial one in flexion), the PCL the primary posterior
+// restraint at flexed angles (the seed's model: aPCL recruited with flexion;
+// Chapter 4: "The PCL became taut at about 30 deg of knee flexion"). Issue 3
+// asks for ACL at 15-30 deg and PCL at 60 and 75 deg; the ACL is checked at all
+// of the seed's AP angles and the PCL from 30 deg on (at 0-15 deg the seed's own
+// model had the collateral/posterolateral structures first).
 TEST(LaxityProtocol, CruciatesArePrimaryAnteroposteriorRestraints) {
-    LaxityOptions o;
     const auto bundles = intactRig().bundleNames();
-    for (double a : {15.0, 30.0}) {
-        LoadCurve c = intactRig().runLoadTest(LaxityTest::AnteriorPosterior, a, o);
-        ASSERT_TRUE(c.ok) << c.failure;
+    for (double a : seedAngles_deg(LaxityTest::AnteriorPosterior)) {
+        const LoadCurve& c = intactCurve(LaxityTest::AnteriorPosterior, a);
+        ASSERT_TRUE(c.ok) << a << " deg: " << c.failure;
         EXPECT_TRUE(isAcl(c.primaryRestraint(+1, bundles))) << a << " deg: " << c.primaryRestraint(+1, bundles);
-    }
-    for (double a : {45.0, 60.0}) {
-        LoadCurve c = intactRig().runLoadTest(LaxityTest::AnteriorPosterior, a, o);
-        ASSERT_TRUE(c.ok) << c.failure;
-        EXPECT_TRUE(isPcl(c.primaryRestraint(-1, bundles))) << a << " deg: " << c.primaryRestraint(-1, bundles);
+        if (a >= 30)
+            EXPECT_TRUE(isPcl(c.primaryRestraint(-1, bundles))) << a << " deg: " << c.primaryRestraint(-1, bundles);
     }
 }
 
+// Every curve at every seed angle must converge (the seed reports all of them),
+// rise monotonically with load, and stiffen with load: the first load step
+// moves the tibia more than the last (the toe region of ligaments recruited
+// from slack, Eqs 5-7). A curve may start without a toe region only where the
+// knee is preloaded at its zero-load (neutral) equilibrium: some bundle already
+// pulls in the load's direction there with at least 10 % of the peak load
+// (N or N m), so the load first unloads that antagonist instead of recruiting
+// slack fibres. (In this model: AP posterior at 75 deg, where ACL and PCL are
+// both taut in flexion; varus/valgus at 0 and 75 deg, with the capsule, deep MCL
+// and PCL taut at neutral.)
 TEST(LaxityProtocol, LoadDisplacementCurvesAreMonotonicAndStiffen) {
-    LaxityOptions o;
+    const LaxityOptions o;
+    const auto bundles = intactRig().bundleNames();
     for (LaxityTest t : {LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal, LaxityTest::VarusValgus})
-    for (double angle : {15.0, 45.0}) {
-        LoadCurve c = intactRig().runLoadTest(t, angle, o);
-        ASSERT_TRUE(c.ok) << laxityTestName(t) << ": " << c.failure;
+    for (double angle : seedAngles_deg(t)) {
+        const std::string what = std::string(laxityTestName(t)) + " at " + std::to_string(int(angle)) + " deg";
+        const LoadCurve& c = intactCurve(t, angle);
+        ASSERT_TRUE(c.ok) << what << ": " << c.failure;
         ASSERT_EQ(c.steps.size(), 2u * o.loadSteps + 1);
         for (size_t i = 1; i < c.steps.size(); ++i)
-            EXPECT_GT(c.steps[i].displacement, c.steps[i - 1].displacement) << laxityTestName(t) << " " << angle << " deg, step " << i;
-        // Toe region: the first load step moves the tibia more than the last.
+            EXPECT_GT(c.steps[i].displacement, c.steps[i - 1].displacement) << what << ", step " << i;
         const size_t z = o.loadSteps, n = c.steps.size() - 1;
-        double firstPos = c.steps[z + 1].displacement - c.steps[z].displacement;
-        double lastPos = c.steps[n].displacement - c.steps[n - 1].displacement;
-        double firstNeg = c.steps[z].displacement - c.steps[z - 1].displacement;
-        double lastNeg = c.steps[1].displacement - c.steps[0].displacement;
-        EXPECT_GT(firstPos, lastPos) << laxityTestName(t);
-        EXPECT_GT(firstNeg, lastNeg) << laxityTestName(t);
+        ASSERT_EQ(c.steps[z].load, 0.0) << what;
+        for (int dir : {+1, -1}) {
+            const double first = dir > 0 ? c.steps[z + 1].displacement - c.steps[z].displacement
+                                         : c.steps[z].displacement - c.steps[z - 1].displacement;
+            const double last = dir > 0 ? c.steps[n].displacement - c.steps[n - 1].displacement
+                                        : c.steps[1].displacement - c.steps[0].displacement;
+            double preload = 0;  // largest bundle component along the load at zero load
+            std::string who;
+            for (size_t b = 0; b < bundles.size(); ++b)
+                if (dir * c.steps[z].bundleComponent[b] > preload) {
+                    preload = dir * c.steps[z].bundleComponent[b];
+                    who = bundles[b];
+                }
+            EXPECT_TRUE(first > last || preload >= 0.1 * peakLoad(t))
+                << what << (dir > 0 ? " (+)" : " (-)") << ": no toe region (first step " << first << ", last " << last
+                << ") and no preload to explain it (largest: " << who << " " << preload << ")";
+        }
     }
 }
 
+// Stated tolerance: 0.05 mm (AP) and 0.05 deg (IE, VV) at the peaks, for an
+// equilibrium tolerance 500x tighter, a 10x smaller finite-difference step and
+// a 4x smaller step limit, and for twice as many load steps (the path of
+// quasi-static states must not depend on how finely it is followed).
 TEST(LaxityProtocol, ResultsDoNotDependOnSolverSettings) {
-    LaxityOptions coarse, fine;
-    fine.equilibrium.forceTolerance = 1e-5;
+    LaxityOptions coarse, fine, manySteps;
+    fine.equilibrium.forceTolerance = 2e-5;
     fine.equilibrium.finiteDifferenceStep = 1e-8;
     fine.equilibrium.maxStep = 0.0005;
     coarse.equilibrium.forceTolerance = 2e-2;
-    LoadCurve a = intactRig().runLoadTest(LaxityTest::AnteriorPosterior, 30, coarse);
-    LoadCurve b = intactRig().runLoadTest(LaxityTest::AnteriorPosterior, 30, fine);
-    ASSERT_TRUE(a.ok && b.ok) << a.failure << b.failure;
-    // Stated tolerance: 0.05 mm at the peaks.
-    EXPECT_NEAR(a.peakDisplacement(+1), b.peakDisplacement(+1), 0.05);
-    EXPECT_NEAR(a.peakDisplacement(-1), b.peakDisplacement(-1), 0.05);
+    manySteps.loadSteps = 2 * LaxityOptions{}.loadSteps;
+    for (LaxityTest t : {LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal, LaxityTest::VarusValgus})
+    for (double angle : {30.0, 75.0}) {
+        if (t == LaxityTest::InternalExternal && angle > 60) continue;  // the seed's IE angles end at 60
+        const std::string what = std::string(laxityTestName(t)) + " at " + std::to_string(int(angle)) + " deg";
+        LoadCurve a = intactRig().runLoadTest(t, angle, coarse);
+        LoadCurve b = intactRig().runLoadTest(t, angle, fine);
+        LoadCurve m = intactRig().runLoadTest(t, angle, manySteps);
+        ASSERT_TRUE(a.ok && b.ok && m.ok) << what << ": " << a.failure << b.failure << m.failure;
+        for (int dir : {+1, -1}) {
+            EXPECT_NEAR(a.peakDisplacement(dir), b.peakDisplacement(dir), 0.05) << what << " dir " << dir;
+            EXPECT_NEAR(m.peakDisplacement(dir), b.peakDisplacement(dir), 0.05) << what << " dir " << dir;
+        }
+    }
+}
+
+// Plausibility against the literature the seed compares with (Figure 25: Markolf
+// 1976 and 1981, Coobs 2007 and 2010, Griffith 2009, Tsai 2010, Anderson 2010,
+// 5 N m about the tibial axis): issue 3 reads that band as roughly 10-25 deg of
+// rotation each way at 15-60 deg of flexion, and the seed calls its own model
+// "slightly lax in axial rotation", partly from the missing menisci (removing
+// them adds 2.4-4.6 deg, Markolf 1981, seed Chapter 3 Discussion). The figure's
+// data points are not in the text, so the band is a range, not a target.
+TEST(LaxityProtocol, AxialRotationLaxityAt30IsWithinTheLiteratureBand) {
+    const LoadCurve& c = intactCurve(LaxityTest::InternalExternal, 30);
+    ASSERT_TRUE(c.ok) << c.failure;
+    const double internal = c.peakDisplacement(+1), external = -c.peakDisplacement(-1);
+    EXPECT_GE(internal, 10.0);
+    EXPECT_LE(internal, 25.0);
+    EXPECT_GE(external, 10.0);
+    EXPECT_LE(external, 25.0);
+}
+
+// Passive flexion 0-70 deg (Figure 15): the PCL must tighten with flexion. The
+// seed: maximum strain 12 % in the posterior PCL bundle (Chapter 3 Results), the
+// PCL taut from about 30 deg (Chapter 4 Discussion). Checked as physics: the
+// largest strain of the run is a PCL bundle's, in its linear region (> 2 eps1 =
+// 6 %, Eq 6) but below 20 % (beyond any ligament's physiological range); pPCL is
+// slack at 15 deg and taut by 45 deg; no collateral or cruciate bundle goes more
+// than 15 % slack (the old placement's failure: ACL, LCL and pMCL 22-36 % short).
+TEST(LaxityProtocol, PassiveFlexionTightensThePcl) {
+    LaxityOptions o;
+    PassiveFlexionResult r = intactRig().runPassiveFlexion(o);
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_TRUE(isPcl(r.maxStrainBundle)) << r.maxStrainBundle;
+    EXPECT_GT(r.maxStrain, 0.06);
+    EXPECT_LT(r.maxStrain, 0.20);
+    const std::vector<double> flex = r.table.column("knee_flexion_deg");
+    const std::vector<double> ppcl = r.table.column("pPCL_strain");
+    // the loading half of the cycle (0 -> max)
+    const size_t peak = size_t(std::max_element(flex.begin(), flex.end()) - flex.begin());
+    auto at = [&](const std::vector<double>& col, double deg) {
+        for (size_t i = 0; i <= peak; ++i)
+            if (flex[i] >= deg) return col[i];
+        return col[peak];
+    };
+    EXPECT_LT(at(ppcl, 15), 0.0);
+    EXPECT_GT(at(ppcl, 45), 0.0);
+    for (const char* b : {"aACL", "pACL", "aMCL", "pMCL", "LCL"}) {
+        const std::vector<double> e = r.table.column(std::string(b) + "_strain");
+        for (size_t i = 0; i <= peak; ++i) EXPECT_GT(e[i], -0.15) << b << " at " << flex[i] << " deg";
+    }
 }
 
 TEST(LaxityProtocol, BadInputIsNamed) {
