@@ -6,9 +6,12 @@
 // - Mode::KneeConstrained holds the secondary coordinates at their current
 //   speed: exact against a kinematic knee with the same instantaneous kinematics
 //   (second test), but against the passive-envelope kinematic knee (first test)
-//   the quadriceps capacities are only 0.69-0.78 of its values: its secondary
+//   the quadriceps capacities are only 0.50-0.76 of its values: its secondary
 //   coordinates move with flexion (d x / d flexion != 0), which changes the
-//   effective moment arm and inertia.
+//   effective moment arm and inertia. (0.69-0.78 before the femur mesh moved
+//   9 mm posterior for the laxity suite, issue 3: the intact knee's passive
+//   envelope now drops the tibia ~9 mm and rotates it ~25 deg internally over
+//   0-45 deg as the PCL tightens; the bound below went from 0.6 to 0.45.)
 // - Mode::KneeCoupled ties the secondaries and the patella to flexion by that
 //   table's slopes: within 10 % of the passive-envelope kinematic knee for the
 //   quadriceps, hamstrings and gastrocnemius (the issue's requirement).
@@ -80,8 +83,8 @@ TEST(AccelerationCapacity, KneeConstraintsLetTheVastiiReachTheTibia) {
             std::printf("%5.1f deg %-20s extension capacity (rad/s^2 per N): kinematic %.4f, constrained %.4f, plain %.5f\n",
                         t.flexion_rad[row] * 180 / SimTK::Pi, name, kinematic, cons, plain);
             EXPECT_GT(kinematic, 0) << name << ": a knee extensor must accelerate extension";
-            // The speed-holding constraints: 0.69-0.78 of the passive-envelope knee.
-            EXPECT_GT(cons, 0.6 * kinematic) << name;
+            // The speed-holding constraints: 0.50-0.76 of the passive-envelope knee.
+            EXPECT_GT(cons, 0.45 * kinematic) << name;
             EXPECT_LT(cons, 1.0 * kinematic) << name;
             EXPECT_LT(std::abs(plain), 1e-6 * std::abs(kinematic)) << name;
         }
