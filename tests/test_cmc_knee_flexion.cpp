@@ -73,8 +73,8 @@ TEST(CmcKneeFlexion, ConstrainedCapacitiesTrackTheSeedsTaskWithMuscles) {
     EXPECT_LT(r.minKneeFlexion_deg, 7.0);
     EXPECT_GT(r.maxKneeFlexion_deg, 43.0);
     // The ankle stays near -30 deg while the knee moves the gastrocnemii.
-    EXPECT_LT(ankle.meanAbsError, 5.0);
-    EXPECT_LT(ankle.maxAbsError, 12.0);
+    EXPECT_LT(ankle.meanAbsError, 2.0);  // measured 0.8 deg
+    EXPECT_LT(ankle.maxAbsError, 5.0);   // measured 2.8 deg
     // Muscles, not reserves, do the work: the knee reserve stays below 5 % of
     // the shank and foot's gravity moment (about 9 N m here) ...
     EXPECT_LT(knee.maxAbsReserve, 0.45);

@@ -25,7 +25,13 @@ namespace kneesim {
 struct KneeFlexionTaskOptions {
     double minFlexion_deg = 5, maxFlexion_deg = 45, frequency_Hz = 0.5;
     double hipFlexion_deg = 20, pelvisTilt_deg = 90, ankleAngle_deg = -30;
-    double kneeKp = 100, kneeKv = 20, ankleKp = 100, ankleKv = 20;
+    double kneeKp = 100, kneeKv = 20;
+    /// The foot is light (1.5 kg) and its muscles strong: a 1 % error in the
+    /// soleus force the window delivers is ~1 N m, ~100 rad/s^2. With the knee's
+    /// gains (omega = 10 rad/s) that bias leaves the ankle 8-15 deg off; a loop
+    /// four times stiffer, still critically damped (omega = 20 rad/s), holds it
+    /// within 3 deg (mean 0.8 deg).
+    double ankleKp = 400, ankleKv = 40;
     double reserveOptimalForce_Nm = 1.0;  ///< 0: no reserves
 };
 
