@@ -131,7 +131,9 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     MuscleCmcWindow& w = window_;
     w.time = t;
     // 1. Eq 17, in the user's sign; the mobility's acceleration is sign times it.
-    SimTK::Vector tt(1, t), tT(1, t + T);
+    time_[0] = t;
+    timeAhead_[0] = t + T;
+    const SimTK::Vector &tt = time_, &tT = timeAhead_;
     static const SimTK::Array_<int> d1(1, 0), d2(2, 0);
     model_.system().realize(s, SimTK::Stage::Velocity);
     for (int k = 0; k < K; ++k) {

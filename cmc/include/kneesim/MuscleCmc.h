@@ -137,6 +137,7 @@ private:
     std::vector<double> udot0_;        // tracked accelerations with no muscle force or reserve
     SimTK::State work_;
     SimTK::Vector mobility_, udot_, udotVel_;
+    SimTK::Vector time_{1, 0.0}, timeAhead_{1, 0.0};  // Function arguments t and t + T
     SimTK::Vector_<SimTK::SpatialVec> bodyForces_, A_GB_;
 };
 
