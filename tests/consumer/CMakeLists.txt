@@ -7,3 +7,8 @@ find_package(KneeSim 0.1 REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE KneeSim::knee_plugin)
 target_compile_definitions(consumer PRIVATE KNEESIM_MODEL_DIR="${KneeSim_MODEL_DIR}")
+
+# The controller: CMC on the installed 44-muscle limb with the 6-dof knee.
+add_executable(consumer_cmc consumer_cmc.cpp)
+target_link_libraries(consumer_cmc PRIVATE KneeSim::cmc)
+target_compile_definitions(consumer_cmc PRIVATE KNEESIM_MODEL_DIR="${KneeSim_MODEL_DIR}")
