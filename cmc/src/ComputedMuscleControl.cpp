@@ -1,17 +1,8 @@
 #include "kneesim/ComputedMuscleControl.h"
 
 #include <cmath>
-#include <sstream>
 
 namespace kneesim {
-
-CmcError::CmcError(double time, const std::string& cause)
-    : std::runtime_error([&] {
-          std::ostringstream o;
-          o << "CMC failed at t = " << time << " s: " << cause;
-          return o.str();
-      }()),
-      time_(time) {}
 
 ComputedMuscleControl::ComputedMuscleControl(const SimTK::MultibodySystem& system,
                                              std::vector<CmcTrackedCoordinate> tracked,

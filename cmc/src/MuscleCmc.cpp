@@ -6,17 +6,8 @@
 #include "kneesim/ThelenMuscle.h"
 
 #include <cmath>
-#include <sstream>
 
 namespace kneesim {
-
-MuscleCmcError::MuscleCmcError(double time, const std::string& cause)
-    : std::runtime_error([&] {
-          std::ostringstream o;
-          o << "CMC failed at t = " << time << " s: " << cause;
-          return o.str();
-      }()),
-      time_(time) {}
 
 MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, MuscleCmcSettings settings)
     : model_(model),
@@ -78,6 +69,7 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
     window_.desiredForce_N.assign(M, 0.0);
     window_.excitation.assign(M, 0.0);
     udot0_.assign(K, 0.0);
+    desiredQAcceleration_.assign(K, 0.0);
     R_.resize(K, K);
 }
 
@@ -125,6 +117,22 @@ void MuscleCmc::linearize(const SimTK::State& s) {
     }
 }
 
+void MuscleCmc::assembleProblem() {
+    // Static optimization rows (step 3): for each tracked coordinate k,
+    //   sum_m C(k,m) (F_passive_m + a_m F_active_m) + sum_j R(k,j) r_j Fopt_j
+    //     = q''*_k - udot0_k.
+    const int M = model_.getNumMuscles(), K = int(coords_.size()), n = M + K;
+    for (int k = 0; k < K; ++k) {
+        double b = desiredQAcceleration_[k] - udot0_[k];
+        for (int m = 0; m < M; ++m) {
+            problem_.A[size_t(k) * n + m] = C_(k, m) * activeForce_N_[m];
+            b -= C_(k, m) * passiveForce_N_[m];
+        }
+        for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+        problem_.b[k] = b;
+    }
+}
+
 const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     const double t = s.getTime(), T = settings_.window_s;
     const int M = model_.getNumMuscles(), K = int(coords_.size());
@@ -151,8 +159,6 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     // 2. Linearization.
     linearize(s);
     // 3. Static optimization over activations (and reserve controls).
-    const int n = M + K;
-    for (int k = 0; k < K; ++k) problem_.b[k] = coords_[k].sign * w.desiredAcceleration[k] - udot0_[k];
     // Each muscle's force at the window's end is, to first order, linear in its
     // mean activation over the window, between what the floor excitation and
     // full excitation reach (MuscleDynamicsInversion): F = F_lo + (a - a_lo) k
@@ -171,13 +177,9 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         passiveForce_N_[m] = fLo - aLo * activeForce_N_[m];  // F = passive + a * active
         problem_.lower[m] = aLo;
         problem_.upper[m] = aHi;
-        for (int k = 0; k < K; ++k) {
-            problem_.A[size_t(k) * n + m] = C_(k, m) * activeForce_N_[m];
-            problem_.b[k] -= C_(k, m) * passiveForce_N_[m];
-        }
     }
-    for (int k = 0; k < K; ++k)
-        for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+    for (int k = 0; k < K; ++k) desiredQAcceleration_[k] = coords_[k].sign * w.desiredAcceleration[k];
+    assembleProblem();
     const StaticOptimizationResult r = optimizer_.solve(problem_);
     w.optimizerStatus = r.status;
     w.optimizerSuccess = r.success;
@@ -212,22 +214,18 @@ void MuscleCmc::initializeActivations(SimTK::State& s) {
     for (int pass = 0; pass < 4; ++pass) {
         model_.system().realize(s, SimTK::Stage::Velocity);
         linearize(s);
-        const int n = M + K;
         for (int k = 0; k < K; ++k)
-            problem_.b[k] = coords_[k].sign * targets_[k].trajectory->calcDerivative(d2, tt) - udot0_[k];
+            desiredQAcceleration_[k] = coords_[k].sign * targets_[k].trajectory->calcDerivative(d2, tt);
         for (int m = 0; m < M; ++m) {
             const ThelenMuscle& mus = model_.muscle(m);
             const ThelenMuscleParams& p = mus.getParams();
             const ThelenFiberState f = mus.calcFiberState(s);
             activeForce_N_[m] = p.maxIsometricForce_N * f.cosPennation * f.activeForceLength;  // isometric
             passiveForce_N_[m] = p.maxIsometricForce_N * f.cosPennation * f.normPassiveForce;
-            for (int k = 0; k < K; ++k) {
-                problem_.A[size_t(k) * n + m] = C_(k, m) * activeForce_N_[m];
-                problem_.b[k] -= C_(k, m) * passiveForce_N_[m];
-            }
+            problem_.lower[m] = p.minimumActivation;  // a static start: any activation
+            problem_.upper[m] = 1.0;
         }
-        for (int k = 0; k < K; ++k)
-            for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+        assembleProblem();
         const StaticOptimizationResult r = optimizer_.solve(problem_);
         if (!r.success) throw MuscleCmcError(s.getTime(), "initial static optimization: " + r.status + reserveHint());
         for (int m = 0; m < M; ++m) {

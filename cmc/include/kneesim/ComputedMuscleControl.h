@@ -12,6 +12,7 @@
 // e.g. the seed's pendulum example and CMC's reserve actuators). Muscles,
 // through AccelerationCapacity and the inverted activation and contraction
 // dynamics, are the next step (cmc/README.md).
+#include "kneesim/CmcError.h"
 #include "kneesim/StaticOptimizer.h"
 
 #include <simbody/Simbody.h>
@@ -58,17 +59,6 @@ struct CmcWindow {
     double time = 0;
     std::vector<double> qExp, q, qddotDesired, controls;
     std::string optimizerStatus;
-};
-
-/// Thrown when a window cannot be solved or integrated; what() names the time
-/// and the cause. The windows computed so far stay in the controller.
-class CmcError : public std::runtime_error {
-public:
-    CmcError(double time, const std::string& cause);
-    double time() const { return time_; }
-
-private:
-    double time_;
 };
 
 class ComputedMuscleControl {

@@ -23,6 +23,7 @@
 // Reserve actuators (ideal torques on the tracked coordinates) are optional;
 // their use is recorded in every window.
 #include "kneesim/AccelerationCapacity.h"
+#include "kneesim/CmcError.h"
 #include "kneesim/KinematicKnee.h"
 #include "kneesim/KneeModel.h"
 #include "kneesim/StaticOptimizer.h"
@@ -75,16 +76,8 @@ struct MuscleCmcWindow {
     int saturatedMuscles = 0;        ///< muscles whose force is out of reach in one window
 };
 
-/// A window that cannot be solved or integrated; what() names the time and the
-/// cause. The windows recorded so far stay with the caller's observer.
-class MuscleCmcError : public std::runtime_error {
-public:
-    MuscleCmcError(double time, const std::string& cause);
-    double time() const { return time_; }
-
-private:
-    double time_;
-};
+/// Failures raise CmcError (the time and the cause).
+using MuscleCmcError = CmcError;
 
 class MuscleCmc {
 public:
@@ -118,6 +111,7 @@ public:
 private:
     void linearize(const SimTK::State& s);
     std::string reserveHint() const;
+    void assembleProblem();  // A, b from C_, R_, udot0_, the muscle force lines and desiredQAcceleration_
     void integrateWindow(SimTK::State& s, double t1);
 
     KneeModel& model_;
@@ -135,6 +129,7 @@ private:
     SimTK::Matrix C_;                  // tracked x muscles, per newton
     SimTK::Matrix R_;                  // tracked x tracked: reserve capacities per N m
     std::vector<double> udot0_;        // tracked accelerations with no muscle force or reserve
+    std::vector<double> desiredQAcceleration_;  // Eq 17 in the mobilities' sign
     SimTK::State work_;
     SimTK::Vector mobility_, udot_, udotVel_;
     SimTK::Vector time_{1, 0.0}, timeAhead_{1, 0.0};  // Function arguments t and t + T
