@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
     std::string targetsFile, loadFile, loadBody = "tibia", loadForce = "load_v", loadPoint = "load_p", loadTorque,
                 loadFrame = "ground";
     double lowPass_Hz = 0;
+    std::vector<std::string> prescribeArgs;
     app.add_option("--model", modelFile, "lower-limb model file (TOML)")->capture_default_str();
     app.add_option("--out", outDir, "output directory")->capture_default_str();
     app.add_option("--duration", duration_s, "simulated time (s)")->capture_default_str()->check(CLI::Range(0.01, 600.0));
@@ -109,6 +110,9 @@ int main(int argc, char** argv) {
     app.add_option("--targets", targetsFile,
                    "OpenSim .sto/.mot whose knee_flexion and/or ankle_angle columns replace the task's targets "
                    "(must cover 0 to --duration)")->check(CLI::ExistingFile);
+    app.add_option("--prescribe", prescribeArgs,
+                   "NAME=FILE: a pelvis, hip, subtalar or mtp coordinate follows column NAME of an OpenSim "
+                   ".sto/.mot instead of being held; repeatable");
     app.add_option("--low-pass", lowPass_Hz, "zero-lag low-pass cutoff for --targets (Hz; 0: none)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_option("--external-load", loadFile, "OpenSim-style load file (.sto/.mot): force, point, torque columns")
@@ -141,6 +145,18 @@ int main(int argc, char** argv) {
         model = std::make_unique<KneeModel>(loadModelSpec(modelFile));
         if (mode == "coupled")
             settings.passivePath = std::make_shared<KinematicKneeTable>(loadKinematicKneeTable(passivePathFile));
+        for (const std::string& a : prescribeArgs) {
+            const size_t eq = a.find('=');
+            if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+                throw InputError("command line", "--prescribe " + a, "expected NAME=FILE");
+            const std::string name = a.substr(0, eq), file = a.substr(eq + 1);
+            TimeSeriesOptions po;
+            po.requiredSpan = TimeSpan{0.0, duration_s};
+            po.lowPassCutoff_Hz = lowPass_Hz;
+            const CoordinateKind kind =
+                model->findCoordinate(name).rotational ? CoordinateKind::Rotational : CoordinateKind::Translational;
+            task.prescribed[name] = TrackedTrajectory(file, {{name, kind}}, po).target(name);
+        }
         std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(*model, task);
         if (!targetsFile.empty()) {
             // Columns named like the tracked coordinates replace their targets.

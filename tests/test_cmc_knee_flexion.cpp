@@ -10,6 +10,7 @@
 //    knee, so the controller cannot extend it with muscles; it fails, or the
 //    reserve or the error grows (the seed's reason for the change).
 #include "kneesim/CmcRecorder.h"
+#include "kneesim/InputError.h"
 #include "kneesim/KneeFlexionTask.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/MuscleCmc.h"
@@ -90,4 +91,48 @@ TEST(CmcKneeFlexion, PlainCapacitiesCannotExtendTheKneeWithMuscles) {
     EXPECT_TRUE(failed || knee.meanAbsError > 2.0 || knee.maxAbsReserve > 5.0)
         << "plain CMC tracked like the constrained one: mean error " << knee.meanAbsError << " deg, reserve max "
         << knee.maxAbsReserve << " N m";
+}
+
+TEST(CmcKneeFlexion, APrescribedHipIsFollowedWhileTheKneeIsTracked) {
+    // Prescribed coordinates as a CMC input: the hip swings 20 +- 10 deg at
+    // 0.5 Hz (a Simbody PrescribedMotion, so it enters the capacities as a
+    // constraint) while CMC tracks the knee.
+    KneeModel model(loadModelSpec(kModel));
+    KneeFlexionTaskOptions o;
+    const double deg = SimTK::Pi / 180;
+    o.prescribed["hip_flexion"] = std::make_shared<SimTK::Function::Sinusoid>(10 * deg, SimTK::Pi, 0.0);
+    // Sinusoid has no offset: hip = 20 deg + 10 sin(pi t) as the sum of two.
+    struct Offset : SimTK::Function {
+        std::shared_ptr<const SimTK::Function> f;
+        double c;
+        double calcValue(const SimTK::Vector& x) const override { return c + f->calcValue(x); }
+        double calcDerivative(const SimTK::Array_<int>& d, const SimTK::Vector& x) const override {
+            return f->calcDerivative(d, x);
+        }
+        int getArgumentSize() const override { return 1; }
+        int getMaxDerivativeOrder() const override { return 10; }
+    };
+    auto hip = std::make_shared<Offset>();
+    hip->f = o.prescribed["hip_flexion"];
+    hip->c = 20 * deg;
+    o.prescribed["hip_flexion"] = hip;
+    MuscleCmc cmc(model, setUpKneeFlexionTask(model, o));
+    SimTK::State s = kneeFlexionTaskInitialState(model, o);
+    cmc.initializeActivations(s);
+    const KneeModel::Coordinate& hipC = model.findCoordinate("hip_flexion");
+    double hipError = 0, kneeError = 0;
+    int n = 0;
+    cmc.run(s, 1.0, [&](const SimTK::State& st, const MuscleCmcWindow& w) {
+        const double expected = 20 * deg + 10 * deg * std::sin(SimTK::Pi * st.getTime());
+        hipError = std::max(hipError, std::abs(model.coordinateValue(st, hipC) - expected));
+        kneeError += std::abs(w.error[0]);
+        ++n;
+    });
+    EXPECT_LT(hipError, 1e-4);                    // rad
+    EXPECT_LT(kneeError / n / deg, 2.0);           // deg
+    // An unknown or non-task coordinate is refused by name.
+    KneeModel other(loadModelSpec(kModel));
+    KneeFlexionTaskOptions bad;
+    bad.prescribed["knee_tx"] = hip;
+    EXPECT_THROW(setUpKneeFlexionTask(other, bad), InputError);
 }

@@ -53,7 +53,25 @@ std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFl
     for (const char* b : {"pelvis", "femur", "calcaneus", "toes"}) require(model, b);
     model.findCoordinate("knee_flexion");
     model.findCoordinate("ankle_angle");
-    for (const char* b : {"pelvis", "femur", "calcaneus", "toes"}) model.holdMobilizer(b);
+    std::map<std::string, bool> used;
+    for (const auto& p : o.prescribed) used[p.first] = false;
+    for (const char* b : {"pelvis", "femur", "calcaneus", "toes"}) {
+        const SimTK::MobilizedBodyIndex body = model.body(b).getMobilizedBodyIndex();
+        for (const KneeModel::Coordinate& c : std::vector<KneeModel::Coordinate>(model.coordinates())) {
+            if (c.body != body) continue;
+            const auto p = o.prescribed.find(c.name);
+            if (p == o.prescribed.end()) {
+                model.holdCoordinate(c.name);
+            } else {
+                model.prescribeCoordinate(c.name, p->second);
+                used[c.name] = true;
+            }
+        }
+    }
+    for (const auto& u : used)
+        if (!u.second)
+            throw InputError(model.spec().sourceFile, "coordinate '" + u.first + "'",
+                             "only the pelvis, hip, subtalar and mtp coordinates can be prescribed in the knee-flexion task");
     std::vector<MuscleCmcTarget> t(2);
     t[0].coordinate = "knee_flexion";
     t[0].trajectory = kneeTrajectory(o);
@@ -80,6 +98,13 @@ SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexi
     model.body("femur").setOneQ(s, SimTK::MobilizerQIndex(0), o.hipFlexion_deg * kDeg);
     set("knee_flexion", kneeFlexionTaskTarget_deg(o, 0.0) * kDeg);
     set("ankle_angle", o.ankleAngle_deg * kDeg);
+    const SimTK::Vector t0(1, 0.0);
+    const SimTK::Array_<int> d1(1, 0);
+    for (const auto& p : o.prescribed) {  // start on the prescribed motion
+        const KneeModel::Coordinate& c = model.findCoordinate(p.first);
+        s.updQ()[model.qIndex(s, c)] = c.sign * p.second->calcValue(t0);
+        s.updU()[model.uIndex(s, c)] = c.sign * p.second->calcDerivative(d1, t0);
+    }
     model.system().realize(s, SimTK::Stage::Position);
     model.equilibrateMuscles(s);
     return s;

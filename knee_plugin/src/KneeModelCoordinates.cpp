@@ -7,6 +7,22 @@
 namespace kneesim {
 
 namespace {
+// sign * f(t): a user-convention trajectory as the mobility's q(t).
+class SignedFunction : public SimTK::Function {
+public:
+    SignedFunction(std::shared_ptr<const SimTK::Function> f, double sign) : f_(std::move(f)), sign_(sign) {}
+    double calcValue(const SimTK::Vector& x) const override { return sign_ * f_->calcValue(x); }
+    double calcDerivative(const SimTK::Array_<int>& d, const SimTK::Vector& x) const override {
+        return sign_ * f_->calcDerivative(d, x);
+    }
+    int getArgumentSize() const override { return f_->getArgumentSize(); }
+    int getMaxDerivativeOrder() const override { return f_->getMaxDerivativeOrder(); }
+
+private:
+    std::shared_ptr<const SimTK::Function> f_;
+    double sign_;
+};
+
 struct Slot {
     int mobilizerQ;
     double sign;
@@ -77,6 +93,22 @@ double KneeModel::coordinateValue(const SimTK::State& s, const Coordinate& c) co
 }
 double KneeModel::coordinateSpeed(const SimTK::State& s, const Coordinate& c) const {
     return c.sign * s.getU()[uIndex(s, c)];
+}
+
+void KneeModel::holdCoordinate(const std::string& name) {
+    const Coordinate& c = findCoordinate(name);
+    SimTK::Constraint::ConstantSpeed(matter_.updMobilizedBody(c.body), SimTK::MobilizerUIndex(c.mobilizerQ), 0.0);
+    system_.realizeTopology();
+}
+
+void KneeModel::prescribeCoordinate(const std::string& name, std::shared_ptr<const SimTK::Function> valueOfTime) {
+    const Coordinate& c = findCoordinate(name);
+    if (!valueOfTime || valueOfTime->getArgumentSize() != 1)
+        throw InputError(spec_.sourceFile, "coordinate '" + name + "'", "a prescribed motion needs a function of time");
+    // PrescribedMotion owns its function.
+    SimTK::Constraint::PrescribedMotion(matter_, new SignedFunction(std::move(valueOfTime), c.sign), c.body,
+                                        SimTK::MobilizerQIndex(c.mobilizerQ));
+    system_.realizeTopology();
 }
 
 }  // namespace kneesim

@@ -16,6 +16,7 @@
 #include "kneesim/KneeModel.h"
 #include "kneesim/MuscleCmc.h"
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,14 +34,20 @@ struct KneeFlexionTaskOptions {
     /// within 3 deg (mean 0.8 deg).
     double ankleKp = 400, ankleKv = 40;
     double reserveOptimalForce_Nm = 1.0;  ///< 0: no reserves
+    /// Coordinates of the held joints (pelvis_*, hip_*, subtalar_angle,
+    /// mtp_angle) that follow these functions of time (user convention, rad or
+    /// m) instead of being held, e.g. a hip flexion from an experiment.
+    std::map<std::string, std::shared_ptr<const SimTK::Function>> prescribed;
 };
 
 /// Knee flexion (deg) of the task at time t (s): a sine starting at the minimum.
 double kneeFlexionTaskTarget_deg(const KneeFlexionTaskOptions& o, double t_s);
 
-/// Holds the pelvis, the hip, the subtalar and mtp joints of `model` (call
-/// before making states) and returns the CMC targets (knee_flexion,
-/// ankle_angle). Throws InputError if the model lacks those bodies or coordinates.
+/// Holds (or prescribes, see KneeFlexionTaskOptions::prescribed) the pelvis,
+/// hip, subtalar and mtp coordinates of `model` (call before making states)
+/// and returns the CMC targets (knee_flexion, ankle_angle). Throws InputError if
+/// the model lacks those bodies or coordinates, or a prescribed name is not a
+/// coordinate of those joints.
 std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFlexionTaskOptions& o);
 
 /// The task's initial state: posture at t = 0, muscles in equilibrium (CMC's

@@ -140,6 +140,12 @@ public:
     /// sign * q and sign * u (the user's value and speed).
     double coordinateValue(const SimTK::State& s, const Coordinate& c) const;
     double coordinateSpeed(const SimTK::State& s, const Coordinate& c) const;
+    /// Hold one named coordinate at its current speed (udot = 0), or prescribe
+    /// it as a function of time in the user's convention (value = f(t); the
+    /// mobility gets sign * f). Constraints; call before making states
+    /// (re-realizes topology). Throws InputError for an unknown name.
+    void holdCoordinate(const std::string& name);
+    void prescribeCoordinate(const std::string& name, std::shared_ptr<const SimTK::Function> valueOfTime);
 
 private:
     ModelSpec spec_;
