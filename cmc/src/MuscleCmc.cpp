@@ -18,6 +18,7 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
         throw std::invalid_argument("CMC: the coupled capacity mode needs the knee's passive path (a kinematic-knee table)");
     if (targets_.empty()) throw std::invalid_argument("CMC: no tracked coordinates");
     if (!(settings_.window_s > 0)) throw std::invalid_argument("CMC: the window length must be positive");
+    windowLength_ = settings_.window_s;
     if (model_.getNumMuscles() == 0) throw std::invalid_argument("CMC: the model has no muscles");
     for (const MuscleCmcTarget& t : targets_) {
         coords_.push_back(model_.findCoordinate(t.coordinate));  // InputError names the model file
@@ -134,10 +135,12 @@ void MuscleCmc::assembleProblem() {
 }
 
 const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
-    const double t = s.getTime(), T = settings_.window_s;
+    const double t = s.getTime(), T = windowLength_;
     const int M = model_.getNumMuscles(), K = int(coords_.size());
     MuscleCmcWindow& w = window_;
     w.time = t;
+    w.optimizerSuccess = false;  // until this window's optimization succeeds
+    w.optimizerStatus = "not solved";
     // 1. Eq 17, in the user's sign; the mobility's acceleration is sign times it.
     time_[0] = t;
     timeAhead_[0] = t + T;
@@ -208,6 +211,16 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
 }
 
 void MuscleCmc::initializeActivations(SimTK::State& s) {
+    try {
+        initializeActivationsOnce(s);
+    } catch (const CmcError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw CmcError(s.getTime(), std::string("initialization: ") + e.what());
+    }
+}
+
+void MuscleCmc::initializeActivationsOnce(SimTK::State& s) {
     const int M = model_.getNumMuscles(), K = int(coords_.size());
     SimTK::Vector tt(1, s.getTime());
     static const SimTK::Array_<int> d2(2, 0);
@@ -269,10 +282,21 @@ void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
 
 void MuscleCmc::run(SimTK::State& s, double tEnd, const Observer& observe) {
     while (s.getTime() < tEnd - 1e-12) {
-        solveWindow(s);
-        integrateWindow(s, std::min(tEnd, s.getTime() + settings_.window_s));
+        // The last window may be shorter; Eq 17 and the inversion use its length.
+        windowLength_ = std::min(settings_.window_s, tEnd - s.getTime());
+        try {
+            solveWindow(s);
+            integrateWindow(s, s.getTime() + windowLength_);
+        } catch (const CmcError&) {
+            if (observe) observe(s, window_);  // the failing window's record, at its start
+            throw;
+        } catch (const std::exception& e) {  // e.g. a muscle with no equilibrium, a Simbody error
+            if (observe) observe(s, window_);
+            throw CmcError(s.getTime(), e.what());
+        }
         if (observe) observe(s, window_);
     }
+    windowLength_ = settings_.window_s;
 }
 
 }  // namespace kneesim

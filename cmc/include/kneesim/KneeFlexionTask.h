@@ -7,7 +7,10 @@
 //    "oscillated between 5 and 45 deg"), starting at 5 deg;
 //  - ankle tracked at a fixed angle, subtalar and metatarsophalangeal joints
 //    held (the seed does not say; they carry no tracked motion);
-//  - the other five tibiofemoral coordinates and the patella free (predicted).
+//  - the other five tibiofemoral coordinates and the patella free (predicted);
+//  - gravity only: the seed's elastic and inertial loads on the distal tibia
+//    (Figure 33) are not built in; apply them as an external load series
+//    (kneesim-cmc --external-load) where a time series will do.
 // Ankle angle: the seed says "a desired fixed value (30 deg)" of dorsiflexion.
 // At +30 deg (dorsiflexed) and 5 deg knee flexion the gastrocnemii of Table 25
 // are stretched to 2000 N of passive force, which no dorsiflexor can hold; a

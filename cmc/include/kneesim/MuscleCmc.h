@@ -9,12 +9,16 @@
 //      knee constraints enabled on a State copy in the constrained modes), and
 //      the accelerations with every muscle force removed, on the same
 //      constrained copy: udot0 = udot(current forces) - C F(current);
-//   3. static optimization (StaticOptimizer, Ipopt): activations a (and
-//      reserve controls r) minimizing sum (V_m / mean V) a_m^2 + w_r sum r^2
-//      subject to udot0 + C (a F_active + F_passive) + R r = q''*, with
-//      F_active = Fmax cos(alpha) f_L f_V at the current fiber state and
-//      F_passive = Fmax cos(alpha) f_PE; V_m = Fmax LMopt (muscle volume up to
-//      the specific tension, Happee 1994);
+//   3. static optimization (StaticOptimizer, Ipopt): variables a (each
+//      muscle's mean activation over the window) and reserve controls r,
+//      minimizing sum (V_m / mean V) a_m^2 + w_r sum r^2 subject to
+//      udot0 + C F(a) + R r = q''*, where F(a) is the muscle's tendon force at
+//      the window's end as a straight line through what the floor and the full
+//      excitation reach in T (MuscleDynamicsInversion), a bounded to that
+//      range, so no muscle is asked for a force it cannot deliver in one window;
+//      V_m = Fmax LMopt (muscle volume up to the specific tension, Happee 1994).
+//      (initializeActivations, for a static start, uses the isometric line
+//      F = Fmax cos(alpha) (f_PE + a f_L) instead.)
 //   4. excitations that deliver those forces at t+T (MuscleDynamicsInversion:
 //      Eqs 9-15 inverted);
 //   5. forward integration over the window with excitations and reserves held;
@@ -67,7 +71,10 @@ struct MuscleCmcSettings {
 struct MuscleCmcWindow {
     double time = 0;
     std::vector<double> target, value, error, desiredAcceleration;  ///< per tracked coordinate (user units)
-    std::vector<double> optimalActivation, desiredForce_N, excitation;  ///< per muscle
+    /// Per muscle: the optimizer's variable (mean activation over the window on
+    /// the force line of step 3), the force it asks for at the window's end,
+    /// and the excitation sent.
+    std::vector<double> optimalActivation, desiredForce_N, excitation;
     std::vector<double> reserve;  ///< per tracked coordinate: generalized force (N m or N), user sign
     std::string optimizerStatus;
     bool optimizerSuccess = false;
@@ -94,9 +101,12 @@ public:
     void initializeActivations(SimTK::State& s);
 
     /// Called after each window's forward step with the state at its end and the
-    /// window's record.
+    /// window's record; and once more, with the state at its start and
+    /// optimizerSuccess false, for a window that fails (before the CmcError).
     using Observer = std::function<void(const SimTK::State&, const MuscleCmcWindow&)>;
     /// Track from the state's time to tEnd; `s` ends at the last state reached.
+    /// Every failure (the optimization, the integration, a muscle or Simbody
+    /// error) comes out as a CmcError with the time.
     void run(SimTK::State& s, double tEnd, const Observer& observe = {});
 
     const KneeModel& model() const { return model_; }
@@ -110,6 +120,7 @@ public:
 
 private:
     void linearize(const SimTK::State& s);
+    void initializeActivationsOnce(SimTK::State& s);
     std::string reserveHint() const;
     void assembleProblem();  // A, b from C_, R_, udot0_, the muscle force lines and desiredQAcceleration_
     void integrateWindow(SimTK::State& s, double t1);
@@ -123,6 +134,7 @@ private:
     StaticOptimizer optimizer_;
     StaticOptimizationProblem problem_;
     MuscleCmcWindow window_;
+    double windowLength_ = 0;  // this window's T (the last may be shorter)
     std::vector<double> volumeWeight_, activeForce_N_, passiveForce_N_;
     // Workspaces (sized once).
     std::vector<SimTK::UIndex> trackedU_;
