@@ -25,12 +25,15 @@ using namespace kneesim;
 using SimTK::Vec3;
 namespace fs = std::filesystem;
 
-// Counting allocations, for the hot-path test below: the program's operator
-// new counts while `gCountAllocations` is set (off everywhere else).
-namespace {
+// Counting allocations, for the hot-path tests (here and in
+// test_muscle_dynamics_inversion.cpp): the program's operator new counts while
+// `gCountAllocations` is set (off everywhere else).
+namespace kneesim_test {
 std::atomic<bool> gCountAllocations{false};
 std::atomic<long> gAllocations{0};
-}  // namespace
+}  // namespace kneesim_test
+using kneesim_test::gAllocations;
+using kneesim_test::gCountAllocations;
 void* operator new(std::size_t n) {
     if (gCountAllocations.load(std::memory_order_relaxed)) ++gAllocations;
     if (void* p = std::malloc(n ? n : 1)) return p;

@@ -9,7 +9,13 @@
 
 #include <Simbody.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using namespace SimTK;
 using namespace kneesim;
@@ -60,6 +66,34 @@ struct SliderRig {
         sys.realize(s, Stage::Velocity);
     }
 };
+
+ThelenMuscleParams soleus() {  // lower_limb.toml: short fibers, long stiff tendon, large force
+    ThelenMuscleParams p;
+    p.name = "soleus";
+    p.maxIsometricForce_N = 7171.8;
+    p.optimalFiberLength_m = 0.044;
+    p.tendonSlackLength_m = 0.282;
+    p.pennationAtOptimal_rad = 28.3 * Pi / 180;
+    return p;
+}
+ThelenMuscleParams tibialisAnterior() {
+    ThelenMuscleParams p;
+    p.name = "tib_ant";
+    p.maxIsometricForce_N = 1347.4;
+    p.optimalFiberLength_m = 0.068;
+    p.tendonSlackLength_m = 0.241;
+    p.pennationAtOptimal_rad = 9.6 * Pi / 180;
+    return p;
+}
+ThelenMuscleParams gluteusMaximusSuperior() {  // long fibers, short tendon: the stiffest fiber ODE
+    ThelenMuscleParams p;
+    p.name = "glut_max_sup";
+    p.maxIsometricForce_N = 1092.2;
+    p.optimalFiberLength_m = 0.147;
+    p.tendonSlackLength_m = 0.050;
+    p.pennationAtOptimal_rad = 21.9 * Pi / 180;
+    return p;
+}
 
 double l0(const ThelenMuscleParams& p) {  // a path with the fibers near optimal length
     return p.tendonSlackLength_m * 1.02 + p.optimalFiberLength_m * std::cos(p.pennationAtOptimal_rad);
@@ -182,4 +216,165 @@ TEST(MuscleDynamicsInversion, UnreachableForcesSaturateAndZeroForceGivesTheFloor
     EXPECT_EQ(big.excitation, 1.0);
     const ExcitationSolution none = excitationForTendonForce(0.0, rig.start(), 0.01, p);
     EXPECT_EQ(none.excitation, p.minimumActivation);
+}
+
+// ---------------------------------------------------------------------------
+// The window predictor and the excitations and bounds it gives, against the
+// Simbody-integrated ThelenMuscle on a moving path (one window each).
+namespace {
+struct Case {
+    ThelenMuscleParams p;
+    double speed_m_per_s, startActivation;
+};
+std::vector<Case> movingPathCases() {
+    std::vector<Case> cs;
+    for (const ThelenMuscleParams& p : {vastusLateralis(), soleus(), tibialisAnterior(), gluteusMaximusSuperior()})
+        for (double v : {-0.08, -0.03, 0.0, 0.03, 0.08})
+            for (double a : {0.02, 0.1, 0.3, 0.7}) cs.push_back({p, v, a});
+    return cs;
+}
+// The rig in mid-motion: equilibrated at the start activation, then 30 ms with
+// the excitation at that activation while the path moves (the fiber's velocity
+// develops; the window then starts from a state the muscle's own dynamics made).
+SliderRig& preRolled(std::unique_ptr<SliderRig>& rig, const Case& c) {
+    rig = std::make_unique<SliderRig>(c.p, l0(c.p), c.speed_m_per_s);
+    rig->muscle.setActivation(rig->s, c.startActivation);
+    rig->muscle.equilibrate(rig->s);
+    for (int i = 0; i < 3; ++i) rig->stepWindow(c.startActivation, 0.01);
+    return *rig;
+}
+double deliveredForce(const Case& c, double u, double T) {
+    std::unique_ptr<SliderRig> rig;
+    SliderRig& r = preRolled(rig, c);
+    r.stepWindow(u, T);
+    return r.muscle.getTendonForce(r.s);
+}
+std::string describe(const Case& c) {
+    std::ostringstream os;
+    os << c.p.name << " speed " << c.speed_m_per_s << " m/s, a0 " << c.startActivation;
+    return os.str();
+}
+}  // namespace
+
+TEST(MuscleDynamicsInversion, PredictorConvergesToTheFineSolutionOfItsOwnOde) {
+    // The default steps (2 Radau IIA steps of 5 ms) against 4000 (the scheme's
+    // own convergence on the isolated muscle's ODE) over the excitation range.
+    double worst = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        for (double u : {c.p.minimumActivation, 0.05, 0.3, 1.0}) {
+            const double coarse = predictWindow(u, st, 0.01, c.p).tendonForce_N;
+            const double fine = predictWindow(u, st, 0.01, c.p, 4000).tendonForce_N;
+            const double err = std::abs(coarse - fine) / std::max(fine, 0.01 * c.p.maxIsometricForce_N);
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 5e-3) << describe(c) << " u " << u << ": " << coarse << " vs " << fine << " N";
+        }
+    }
+    std::printf("predictor, default steps vs 4000: worst relative force error %.2e\n", worst);
+}
+
+TEST(MuscleDynamicsInversion, PredictorMatchesTheSimbodyIntegratedMuscle) {
+    double worst = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        for (double u : {c.p.minimumActivation, 0.3, 1.0}) {
+            const double predicted = predictWindow(u, st, 0.01, c.p).tendonForce_N;
+            const double real = deliveredForce(c, u, 0.01);
+            const double err = std::abs(predicted - real) / std::max(real, 0.01 * c.p.maxIsometricForce_N);
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 5e-3) << describe(c) << " u " << u << ": predicted " << predicted << ", real " << real;
+        }
+    }
+    std::printf("predictor vs Simbody: worst relative force error %.2e\n", worst);
+}
+
+TEST(MuscleDynamicsInversion, OneWindowDeliversAReachableForceWithinOnePercent) {
+    // F* anywhere in the reachable range (10, 50, 90 % of it), lengthening,
+    // isometric and shortening paths, low to high activation: the excitation
+    // makes the real (Simbody-integrated) muscle deliver F* at the window's end.
+    // Budget: the solve stops at 1e-4 of F*, the predictor is within 5e-3 of
+    // the real muscle (previous test; 3.8e-3 measured), so 0.6 %; the closed
+    // form alone misses by up to ~11 % here.
+    double worst = 0, worstClosedForm = 0;
+    int predictions = 0, solves = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        const ReachableForces reach = reachableTendonForces(st, 0.01, c.p);
+        for (double theta : {0.1, 0.5, 0.9}) {
+            const double target = reach.min_N + theta * (reach.max_N - reach.min_N);
+            if (target < 0.01 * c.p.maxIsometricForce_N) continue;  // tendon nearly slack: nothing to track
+            const ExcitationSolution e = excitationForTendonForce(target, st, 0.01, c.p);
+            EXPECT_FALSE(e.saturated) << describe(c);
+            predictions += e.predictions;
+            ++solves;
+            const double real = deliveredForce(c, e.excitation, 0.01);
+            const double err = std::abs(real - target) / target;
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 0.006) << describe(c) << " theta " << theta << ": u " << e.excitation << " delivers "
+                                  << real << " N for " << target << " N";
+            const double uCf = closedFormExcitationForTendonForce(target, st, 0.01, c.p).excitation;
+            worstClosedForm = std::max(worstClosedForm, std::abs(deliveredForce(c, uCf, 0.01) - target) / target);
+        }
+    }
+    EXPECT_GT(solves, 100);
+    std::printf("one window: worst |F - F*|/F* %.2e (closed form alone %.2e); %.2f predictions per solve\n", worst,
+                worstClosedForm, double(predictions) / solves);
+}
+
+TEST(MuscleDynamicsInversion, ReachableBoundsBracketWhatFloorAndFullExcitationDeliver) {
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        const ReachableForces reach = reachableTendonForces(st, 0.01, c.p);
+        const double tol = 5e-3 * std::max(reach.max_N, 0.01 * c.p.maxIsometricForce_N);
+        const double lo = deliveredForce(c, c.p.minimumActivation, 0.01), hi = deliveredForce(c, 1.0, 0.01);
+        EXPECT_NEAR(reach.min_N, lo, tol) << describe(c);
+        EXPECT_NEAR(reach.max_N, hi, tol) << describe(c);
+        EXPECT_LE(reach.min_N, reach.max_N) << describe(c);
+        // Any excitation in between delivers a force inside the bounds.
+        const double mid = deliveredForce(c, 0.5 * (c.p.minimumActivation + 1), 0.01);
+        EXPECT_GE(mid, reach.min_N - tol) << describe(c);
+        EXPECT_LE(mid, reach.max_N + tol) << describe(c);
+        // MuscleCmc's parametrisation reaches the same bounds.
+        const double aLo = meanActivationForExcitation(st.activation, c.p.minimumActivation, 0.01, c.p);
+        const double aHi = meanActivationForExcitation(st.activation, 1.0, 0.01, c.p);
+        EXPECT_NEAR(tendonForceForMeanActivation(aLo, st, 0.01, c.p), reach.min_N, 1e-9 * c.p.maxIsometricForce_N);
+        EXPECT_NEAR(tendonForceForMeanActivation(aHi, st, 0.01, c.p), reach.max_N, 1e-9 * c.p.maxIsometricForce_N);
+        // A request beyond the bounds saturates at the bound.
+        const ExcitationSolution above = excitationForTendonForce(reach.max_N * 1.05 + 1, st, 0.01, c.p);
+        EXPECT_TRUE(above.saturated) << describe(c);
+        EXPECT_EQ(above.excitation, 1.0) << describe(c);
+        if (reach.min_N > 0.01 * c.p.maxIsometricForce_N) {
+            const ExcitationSolution below = excitationForTendonForce(reach.min_N * 0.95, st, 0.01, c.p);
+            EXPECT_TRUE(below.saturated) << describe(c);
+            EXPECT_EQ(below.excitation, c.p.minimumActivation) << describe(c);
+        }
+    }
+}
+
+namespace kneesim_test {  // the counting operator new: test_external_load_series.cpp
+extern std::atomic<bool> gCountAllocations;
+extern std::atomic<long> gAllocations;
+}  // namespace kneesim_test
+
+TEST(MuscleDynamicsInversion, TheWindowFunctionsMakeNoHeapAllocation) {
+    const Case c{soleus(), 0.03, 0.1};
+    std::unique_ptr<SliderRig> rig;
+    const MuscleWindowStart st = preRolled(rig, c).start();
+    const ThelenMuscleParams& p = c.p;
+    double sum = 0;
+    kneesim_test::gAllocations = 0;
+    kneesim_test::gCountAllocations = true;
+    const double aLo = meanActivationForExcitation(st.activation, p.minimumActivation, 0.01, p);
+    const double aHi = meanActivationForExcitation(st.activation, 1.0, 0.01, p);
+    const double fLo = tendonForceForMeanActivation(aLo, st, 0.01, p), fHi = tendonForceForMeanActivation(aHi, st, 0.01, p);
+    const ReachableForces r = reachableTendonForces(st, 0.01, p);
+    for (double theta : {0.0, 0.3, 1.0, 1.2}) sum += excitationForTendonForce(fLo + theta * (fHi - fLo), st, 0.01, p).excitation;
+    sum += predictWindow(0.5, st, 0.01, p).tendonForce_N + r.min_N;
+    kneesim_test::gCountAllocations = false;
+    EXPECT_EQ(kneesim_test::gAllocations.load(), 0);
+    EXPECT_TRUE(std::isfinite(sum));
 }
