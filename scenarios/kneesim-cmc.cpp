@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
     app.add_option("--capacity", mode, "acceleration capacities: constrained (the seed's), plain")
         ->capture_default_str()->check(CLI::IsMember({"constrained", "plain"}));
     app.add_option("--window", settings.window_s, "control window T (s)")->capture_default_str()->check(CLI::Range(1e-4, 0.1));
+    bool linearPath = false;
+    app.add_flag("--linear-path", linearPath,
+                 "excitations for a path length extrapolated linearly over the window (default: with the path "
+                 "acceleration the desired kinematics imply)");
     app.add_option("--accuracy", settings.integratorAccuracy, "integrator accuracy")->capture_default_str()->check(CLI::Range(1e-10, 1e-1));
     app.add_option("--min-flexion", task.minFlexion_deg, "knee flexion minimum (deg)")->capture_default_str()->check(CLI::Range(0.0, 120.0));
     app.add_option("--max-flexion", task.maxFlexion_deg, "knee flexion maximum (deg)")->capture_default_str()->check(CLI::Range(0.0, 120.0));
@@ -102,6 +106,7 @@ int main(int argc, char** argv) {
                   << task.maxFlexion_deg << ")\n";
         return 2;
     }
+    settings.predictPathAcceleration = !linearPath;
     settings.capacityMode = mode == "plain" ? AccelerationCapacity::Mode::Plain : AccelerationCapacity::Mode::KneeConstrained;
 
     std::unique_ptr<KneeModel> model;

@@ -33,7 +33,8 @@ ThelenMuscleParams vastusLateralis() {  // seed Table 5 with the Appendix B cons
 
 // One muscle from a ground point to a heavy body on a slider along the path:
 // the body keeps its speed whatever the muscle pulls (1e9 kg), so the path
-// length is L0 + v t.
+// length is L0 + v t; or, with a constant force on the body (the muscle's is
+// 1e-6 of it), L0 + v t + acc t^2 / 2.
 struct SliderRig {
     MultibodySystem sys;
     SimbodyMatterSubsystem matter{sys};
@@ -41,12 +42,13 @@ struct SliderRig {
     MobilizedBody::Slider body;
     ThelenMuscle muscle;
     State s;
-    SliderRig(const ThelenMuscleParams& p, double pathLength_m, double speed_m_per_s) {
+    SliderRig(const ThelenMuscleParams& p, double pathLength_m, double speed_m_per_s, double acc_m_per_s2 = 0) {
         // Slider along ground x; the muscle runs along -x from the body to ground.
         body = MobilizedBody::Slider(matter.Ground(), Transform(), Body::Rigid(MassProperties(1e9, Vec3(0), UnitInertia(1))),
                                      Transform());
         MusclePath path({{GroundIndex, Vec3(-pathLength_m, 0, 0)}, {body.getMobilizedBodyIndex(), Vec3(0)}});
         muscle = ThelenMuscle(forces, matter, p, path);
+        if (acc_m_per_s2 != 0) Force::MobilityConstantForce(forces, body, 0, 1e9 * acc_m_per_s2);
         s = sys.realizeTopology();
         body.setOneU(s, 0, speed_m_per_s);
         sys.realize(s, Stage::Position);
@@ -295,7 +297,7 @@ TEST(MuscleDynamicsInversion, OneWindowDeliversAReachableForceWithinOnePercent) 
     // isometric and shortening paths, low to high activation: the excitation
     // makes the real (Simbody-integrated) muscle deliver F* at the window's end.
     // Budget: the solve stops at 1e-4 of F*, the predictor is within 5e-3 of
-    // the real muscle (previous test; 3.8e-3 measured), so 0.6 %; the closed
+    // the real muscle (previous test; 2.7e-3 measured), so 0.6 %; the closed
     // form alone misses by up to ~11 % here.
     double worst = 0, worstClosedForm = 0;
     int predictions = 0, solves = 0;
@@ -377,4 +379,48 @@ TEST(MuscleDynamicsInversion, TheWindowFunctionsMakeNoHeapAllocation) {
     kneesim_test::gCountAllocations = false;
     EXPECT_EQ(kneesim_test::gAllocations.load(), 0);
     EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(MuscleDynamicsInversion, AnAcceleratingPathIsPredictedWithItsAcceleration) {
+    // Path accelerating at +-5 m/s^2 (0.25 mm off the linear extrapolation at the
+    // window's end): the predictor given the acceleration matches the real
+    // muscle as on a steady path, the linear one does not; the excitation for a
+    // reachable F* delivers it.
+    double worstWith = 0, worstLinear = 0, worstDelivered = 0;
+    for (const ThelenMuscleParams& p : {vastusLateralis(), soleus()})
+        for (double v : {-0.03, 0.03})
+            for (double acc : {-5.0, 5.0})
+                for (double a0 : {0.05, 0.3}) {
+                    auto rigAt = [&] {
+                        auto r = std::make_unique<SliderRig>(p, l0(p), v, acc);
+                        r->muscle.setActivation(r->s, a0);
+                        r->muscle.equilibrate(r->s);
+                        for (int i = 0; i < 3; ++i) r->stepWindow(a0, 0.01);
+                        return r;
+                    };
+                    auto rig = rigAt();
+                    MuscleWindowStart st = rig->start();
+                    const MuscleWindowStart linear = st;
+                    st.pathLengtheningAcceleration_m_per_s2 = acc;
+                    const double u = 0.3;
+                    rig->stepWindow(u, 0.01);
+                    const double real = rig->muscle.getTendonForce(rig->s);
+                    const double scale = std::max(real, 0.01 * p.maxIsometricForce_N);
+                    const double errWith = std::abs(predictWindow(u, st, 0.01, p).tendonForce_N - real) / scale;
+                    const double errLinear = std::abs(predictWindow(u, linear, 0.01, p).tendonForce_N - real) / scale;
+                    EXPECT_LT(errWith, 5e-3) << p.name << " v " << v << " acc " << acc << " a0 " << a0;
+                    worstWith = std::max(worstWith, errWith);
+                    worstLinear = std::max(worstLinear, errLinear);
+                    const ReachableForces reach = reachableTendonForces(st, 0.01, p);
+                    const double target = 0.5 * (reach.min_N + reach.max_N);
+                    const ExcitationSolution e = excitationForTendonForce(target, st, 0.01, p);
+                    auto rig2 = rigAt();
+                    rig2->stepWindow(e.excitation, 0.01);
+                    const double err = std::abs(rig2->muscle.getTendonForce(rig2->s) - target) / target;
+                    EXPECT_LT(err, 0.006) << p.name << " v " << v << " acc " << acc << " a0 " << a0;
+                    worstDelivered = std::max(worstDelivered, err);
+                }
+    EXPECT_GT(worstLinear, 4 * worstWith);
+    std::printf("accelerating path: predictor error %.2e with the acceleration, %.2e linear; delivered %.2e\n",
+                worstWith, worstLinear, worstDelivered);
 }

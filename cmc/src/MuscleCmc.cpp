@@ -73,6 +73,7 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
     window_.desiredForce_N.assign(M, 0.0);
     window_.excitation.assign(M, 0.0);
     udot0_.assign(K, 0.0);
+    pathAcceleration_.assign(M, 0.0);
     R_.resize(K, K);
 }
 
@@ -132,6 +133,23 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
             throw MuscleCmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
                                         "' is not finite (NaN in its trajectory or in the state)");
     }
+    // Path accelerations: each path's length at t+T with the tracked
+    // coordinates moving as Eq 17 asks, q + qdot T + qddot* T^2 / 2, and every
+    // other coordinate at its current speed.
+    const int Mm = model_.getNumMuscles();
+    if (settings_.predictPathAcceleration) {
+        pathState_ = s;
+        pathState_.updQ() += T * s.getQDot();
+        for (int k = 0; k < K; ++k)
+            pathState_.updQ()[model_.qIndex(s, coords_[k])] += 0.5 * T * T * coords_[k].sign * w.desiredAcceleration[k];
+        model_.system().realize(pathState_, SimTK::Stage::Position);
+        for (int m = 0; m < Mm; ++m) {
+            const ThelenMuscle& mus = model_.muscle(m);
+            const double L1 = mus.getPathLength(pathState_);
+            pathAcceleration_[m] =
+                2 * (L1 - mus.getPathLength(s) - mus.getLengtheningSpeed(s) * T) / (T * T);
+        }
+    }
     // 2. Linearization.
     linearize(s);
     // 3. Static optimization over activations (and reserve controls).
@@ -146,7 +164,7 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         const ThelenMuscle& mus = model_.muscle(m);
         const ThelenMuscleParams& p = mus.getParams();
         const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
-                                      mus.getLengtheningSpeed(s)};
+                                      mus.getLengtheningSpeed(s), pathAcceleration_[m]};
         const double aLo = meanActivationForExcitation(start.activation, p.minimumActivation, T, p);
         const double aHi = meanActivationForExcitation(start.activation, 1.0, T, p);
         const double fLo = tendonForceForMeanActivation(aLo, start, T, p);
@@ -177,7 +195,7 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         w.optimalActivation[m] = r.x[m];
         w.desiredForce_N[m] = r.x[m] * activeForce_N_[m] + passiveForce_N_[m];
         const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
-                                      mus.getLengtheningSpeed(s)};
+                                      mus.getLengtheningSpeed(s), pathAcceleration_[m]};
         const ExcitationSolution e = excitationForTendonForce(w.desiredForce_N[m], start, T, mus.getParams());
         w.excitation[m] = e.excitation;
         w.saturatedMuscles += e.saturated ? 1 : 0;

@@ -78,7 +78,8 @@ struct WindowFiber {
     };
     Mid at(double f) const {
         const double LT = p.tendonSlackLength_m * (1 + tendonStrainForNormalizedForce(f, p));
-        const double L1 = s.pathLength_m + s.pathLengtheningSpeed_m_per_s * T;
+        const double L1 =
+            s.pathLength_m + (s.pathLengtheningSpeed_m_per_s + 0.5 * s.pathLengtheningAcceleration_m_per_s2 * T) * T;
         const double along = std::max(L1 - LT, 0.0);
         Mid m;
         m.lmEnd = std::max(std::sqrt(along * along + width * width), lmMin);
@@ -277,13 +278,14 @@ constexpr double kRA[3][3] = {{(88 - 7 * kSqrt6) / 360, (296 - 169 * kSqrt6) / 1
 struct FiberPredictor {
     const IsolatedMuscle& m;
     const ActivationPath& act;
-    double L0, Ldot, tolZ;
+    double L0, Ldot, Lddot, tolZ;
     double slope;  // dg/dx estimate (<= 0), carried between steps
     double aQuad = 0;  // integral of the clamped activation over the steps taken
     // The last step's collocation polynomial (through its start and its three
     // stages): extrapolated, it gives the next step's stage guesses.
     bool havePoly = false;
     double polyT[4], polyX[4];
+    double lastG[3];  // the last step's stage velocities
     double poly(double t) const {
         double r = 0;
         for (int i = 0; i < 4; ++i) {
@@ -303,7 +305,7 @@ struct FiberPredictor {
         for (int j = 0; j < 3; ++j) {
             const double t = t0 + kRc[j] * h;
             aSt[j] = act.at(t);
-            LSt[j] = L0 + Ldot * t;
+            LSt[j] = L0 + (Ldot + 0.5 * Lddot * t) * t;
             Z[j] = havePoly ? poly(t) - x0 : kRc[j] * h * v0;
             Dg[j] = slope;
         }
@@ -352,6 +354,7 @@ struct FiberPredictor {
                 }
                 havePoly = true;
                 v0 = G[2];
+                for (int j = 0; j < 3; ++j) lastG[j] = G[j];
                 slope = Dg[2];
                 for (int j = 0; j < 3; ++j)
                     aQuad += h * kRA[2][j] * std::clamp(aSt[j], m.p.minimumActivation, 1.0);
@@ -361,17 +364,41 @@ struct FiberPredictor {
         return false;
     }
     // Steps of h, halving one that fails (to depth 4).
+    // A step across which the fiber velocity changes sign is redone as two,
+    // split where the stage velocities say it crosses zero: Eq 15 has a kink
+    // there (the lengthening branch's slope is half the shortening one's),
+    // which would otherwise cost the step its order.
     double advance(double t0, double h, double x0, double& v0, int depth = 0) {
         double x1;
-        const double v0Saved = v0, slopeSaved = slope;
-        if (step(t0, h, x0, v0, x1)) return x1;
+        const double v0Saved = v0, slopeSaved = slope, aQuadSaved = aQuad;
+        const bool havePolySaved = havePoly;
+        double polyTSaved[4], polyXSaved[4];
+        std::copy(polyT, polyT + 4, polyTSaved);
+        std::copy(polyX, polyX + 4, polyXSaved);
+        if (step(t0, h, x0, v0, x1)) {
+            if (depth > 0) return x1;
+            const double tn[4] = {0, kRc[0] * h, kRc[1] * h, h}, vn[4] = {v0Saved, lastG[0], lastG[1], lastG[2]};
+            double tc = -1;
+            for (int k = 0; k < 3 && tc < 0; ++k)
+                if ((vn[k] > 0 && vn[k + 1] < 0) || (vn[k] < 0 && vn[k + 1] > 0))
+                    tc = tn[k] + (tn[k + 1] - tn[k]) * vn[k] / (vn[k] - vn[k + 1]);
+            if (!(tc > 0.05 * h && tc < 0.95 * h)) return x1;
+            v0 = v0Saved;
+            slope = slopeSaved;
+            aQuad = aQuadSaved;
+            havePoly = havePolySaved;
+            std::copy(polyTSaved, polyTSaved + 4, polyT);
+            std::copy(polyXSaved, polyXSaved + 4, polyX);
+            const double xm = advance(t0, tc, x0, v0, depth + 1);
+            return advance(t0 + tc, h - tc, xm, v0, depth + 1);
+        }
         v0 = v0Saved;
         havePoly = false;
         slope = slopeSaved;
         if (depth >= 4) {  // give up on accuracy, not on stability: backward Euler
             double x = x0;
             for (int i = 0; i < 50; ++i) {
-                const double dx = (x - x0 - h * m.velocity(L0 + Ldot * (t0 + h), x, act.at(t0 + h))) /
+                const double dx = (x - x0 - h * m.velocity(L0 + (Ldot + 0.5 * Lddot * (t0 + h)) * (t0 + h), x, act.at(t0 + h))) /
                                   (1 - h * std::min(slope, 0.0));
                 x -= dx;
                 if (std::abs(dx) <= tolZ) break;
@@ -391,7 +418,8 @@ WindowPrediction predictWindow(double u, const MuscleWindowStart& s, double T, c
     steps = std::max(steps, 1);
     const double h = T / steps;
     const ActivationPath act(std::clamp(s.activation, p.minimumActivation, 1.0), u, p);
-    FiberPredictor fp{m, act, s.pathLength_m, s.pathLengtheningSpeed_m_per_s, 1e-8 * p.optimalFiberLength_m, 0.0};
+    FiberPredictor fp{m,   act, s.pathLength_m, s.pathLengtheningSpeed_m_per_s, s.pathLengtheningAcceleration_m_per_s2,
+                      1e-8 * p.optimalFiberLength_m, 0.0};
     // The start's velocity and dg/dx (a difference) seed the first step's Newton.
     double x = s.fiberLength_m;
     const double a0 = act.at(0);
@@ -405,7 +433,9 @@ WindowPrediction predictWindow(double u, const MuscleWindowStart& s, double T, c
     r.activation = act.at(T);
     r.meanActivation = fp.aQuad / T;
     r.tendonForce_N =
-        m.normTendonForce(s.pathLength_m + s.pathLengtheningSpeed_m_per_s * T, x) * p.maxIsometricForce_N;
+        m.normTendonForce(
+            s.pathLength_m + (s.pathLengtheningSpeed_m_per_s + 0.5 * s.pathLengtheningAcceleration_m_per_s2 * T) * T, x) *
+        p.maxIsometricForce_N;
     return r;
 }
 

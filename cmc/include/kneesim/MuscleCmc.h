@@ -56,6 +56,12 @@ struct MuscleCmcSettings {
     /// initializeActivations() also puts the 6-dof knee's secondary coordinates
     /// and the patella in static equilibrium under the initial muscle forces.
     bool equilibrateKneeAtStart = true;
+    /// Each muscle's path length over the window extrapolated to second order:
+    /// its length at t+T from the kinematics the window asks for (tracked
+    /// coordinates with their desired accelerations, the others at their
+    /// current speeds) gives the path's lengthening acceleration for the
+    /// window predictor (MuscleDynamicsInversion). false: linear (L0 + Ldot t).
+    bool predictPathAcceleration = true;
 };
 
 /// One window: what was asked, what the optimizer chose, what was sent.
@@ -130,7 +136,8 @@ private:
     SimTK::Matrix C_;                  // tracked x muscles, per newton
     SimTK::Matrix R_;                  // tracked x tracked: reserve capacities per N m
     std::vector<double> udot0_;        // tracked accelerations with no muscle force or reserve
-    SimTK::State work_;
+    SimTK::State work_, pathState_;
+    std::vector<double> pathAcceleration_;  // per muscle, m/s^2
     SimTK::Vector mobility_, udot_, udotVel_;
     SimTK::Vector_<SimTK::SpatialVec> bodyForces_, A_GB_;
 };

@@ -7,14 +7,16 @@
 // The window predictor (as OpenSim's CMC does it): the isolated muscle's own ODE
 // (activation Eqs 9-10, fiber length Eqs 11-15, exactly ThelenMuscle's model)
 // integrated over the window with the excitation held and the path length
-// extrapolated linearly, L(t) = L0 + Ldot t. Activation in closed form (Eq 9-10
+// extrapolated, L(t) = L0 + Ldot t (+ Lddot t^2 / 2 if the caller knows the
+// path's acceleration: MuscleCmc takes it from the desired accelerations). Activation in closed form (Eq 9-10
 // with u held is separable); the fiber length, whose ODE is stiff at low
 // activation (eigenvalues to ~-1e4 1/s), by the 3-stage Radau IIA method
 // (order 5, L-stable; 2 steps of 5 ms per 10 ms window), its stage equations
 // by Newton with secant slopes. The model's curves have kinks (Eq 13's toe at
 // k_toe = 2, Eq 15 at the isometric point, Eq 11 at the optimal length), so
-// the order is not reached; against the Simbody-integrated ThelenMuscle the
-// predicted force is within 0.4 % (tests/test_muscle_dynamics_inversion.cpp).
+// the order is not reached; a step across which the fiber velocity changes
+// sign is split there. Against the Simbody-integrated ThelenMuscle the
+// predicted force is within 0.3 % (tests/test_muscle_dynamics_inversion.cpp).
 // About 1.2 us a prediction. The force at the window's end rises
 // monotonically with the excitation; the excitation for F* is found by secant
 // steps from a closed-form guess until bracketed, then Anderson-Bjoerck
@@ -38,6 +40,9 @@ struct MuscleWindowStart {
     double fiberLength_m = 0;
     double pathLength_m = 0;
     double pathLengtheningSpeed_m_per_s = 0;
+    /// The path's expected lengthening acceleration over the window (0: the
+    /// path length extrapolated linearly). L(t) = L0 + Ldot t + Lddot t^2 / 2.
+    double pathLengtheningAcceleration_m_per_s2 = 0;
 };
 
 struct ExcitationSolution {
