@@ -372,9 +372,11 @@ TEST(MuscleDynamicsInversion, TheWindowFunctionsMakeNoHeapAllocation) {
     kneesim_test::gCountAllocations = true;
     const double aLo = meanActivationForExcitation(st.activation, p.minimumActivation, 0.01, p);
     const double aHi = meanActivationForExcitation(st.activation, 1.0, 0.01, p);
-    const double fLo = tendonForceForMeanActivation(aLo, st, 0.01, p), fHi = tendonForceForMeanActivation(aHi, st, 0.01, p);
+    const double fLo = tendonForceForMeanActivation(aLo, st, 0.01, p);
+    const double fHi = tendonForceForMeanActivation(aHi, st, 0.01, p);
     const ReachableForces r = reachableTendonForces(st, 0.01, p);
-    for (double theta : {0.0, 0.3, 1.0, 1.2}) sum += excitationForTendonForce(fLo + theta * (fHi - fLo), st, 0.01, p).excitation;
+    for (double theta : {0.0, 0.3, 1.0, 1.2})
+        sum += excitationForTendonForce(fLo + theta * (fHi - fLo), st, 0.01, p).excitation;
     sum += predictWindow(0.5, st, 0.01, p).tendonForce_N + r.min_N;
     kneesim_test::gCountAllocations = false;
     EXPECT_EQ(kneesim_test::gAllocations.load(), 0);

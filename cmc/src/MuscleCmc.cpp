@@ -136,18 +136,16 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     // Path accelerations: each path's length at t+T with the tracked
     // coordinates moving as Eq 17 asks, q + qdot T + qddot* T^2 / 2, and every
     // other coordinate at its current speed.
-    const int Mm = model_.getNumMuscles();
     if (settings_.predictPathAcceleration) {
         pathState_ = s;
         pathState_.updQ() += T * s.getQDot();
         for (int k = 0; k < K; ++k)
             pathState_.updQ()[model_.qIndex(s, coords_[k])] += 0.5 * T * T * coords_[k].sign * w.desiredAcceleration[k];
         model_.system().realize(pathState_, SimTK::Stage::Position);
-        for (int m = 0; m < Mm; ++m) {
+        for (int m = 0; m < M; ++m) {
             const ThelenMuscle& mus = model_.muscle(m);
             const double L1 = mus.getPathLength(pathState_);
-            pathAcceleration_[m] =
-                2 * (L1 - mus.getPathLength(s) - mus.getLengtheningSpeed(s) * T) / (T * T);
+            pathAcceleration_[m] = 2 * (L1 - mus.getPathLength(s) - mus.getLengtheningSpeed(s) * T) / (T * T);
         }
     }
     // 2. Linearization.

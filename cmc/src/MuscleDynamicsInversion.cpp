@@ -398,7 +398,8 @@ struct FiberPredictor {
         if (depth >= 4) {  // give up on accuracy, not on stability: backward Euler
             double x = x0;
             for (int i = 0; i < 50; ++i) {
-                const double dx = (x - x0 - h * m.velocity(L0 + (Ldot + 0.5 * Lddot * (t0 + h)) * (t0 + h), x, act.at(t0 + h))) /
+                const double t1 = t0 + h, L1 = L0 + (Ldot + 0.5 * Lddot * t1) * t1;
+                const double dx = (x - x0 - h * m.velocity(L1, x, act.at(t1))) /
                                   (1 - h * std::min(slope, 0.0));
                 x -= dx;
                 if (std::abs(dx) <= tolZ) break;
@@ -432,10 +433,9 @@ WindowPrediction predictWindow(double u, const MuscleWindowStart& s, double T, c
     r.fiberVelocity_m_per_s = v;
     r.activation = act.at(T);
     r.meanActivation = fp.aQuad / T;
-    r.tendonForce_N =
-        m.normTendonForce(
-            s.pathLength_m + (s.pathLengtheningSpeed_m_per_s + 0.5 * s.pathLengtheningAcceleration_m_per_s2 * T) * T, x) *
-        p.maxIsometricForce_N;
+    const double Lend =
+        s.pathLength_m + (s.pathLengtheningSpeed_m_per_s + 0.5 * s.pathLengtheningAcceleration_m_per_s2 * T) * T;
+    r.tendonForce_N = m.normTendonForce(Lend, x) * p.maxIsometricForce_N;
     return r;
 }
 

@@ -8,8 +8,8 @@
 // (activation Eqs 9-10, fiber length Eqs 11-15, exactly ThelenMuscle's model)
 // integrated over the window with the excitation held and the path length
 // extrapolated, L(t) = L0 + Ldot t (+ Lddot t^2 / 2 if the caller knows the
-// path's acceleration: MuscleCmc takes it from the desired accelerations). Activation in closed form (Eq 9-10
-// with u held is separable); the fiber length, whose ODE is stiff at low
+// path's acceleration: MuscleCmc takes it from the desired accelerations).
+// Activation in closed form (Eq 9-10 with u held is separable); the fiber length, whose ODE is stiff at low
 // activation (eigenvalues to ~-1e4 1/s), by the 3-stage Radau IIA method
 // (order 5, L-stable; 2 steps of 5 ms per 10 ms window), its stage equations
 // by Newton with secant slopes. The model's curves have kinks (Eq 13's toe at
@@ -26,7 +26,8 @@
 // tendon length (Eq 13 inverted), the path length at t+T the fiber length at
 // the window's end; Eq 14-15 at the window's midpoint solved for the mean
 // activation by bisection; Eq 9 with tau held for u. It misses the delivered
-// force by 2-7 % (tau held, the fiber's path over the window a straight line).
+// force by up to ~11 % in the tests (tau held, the fiber's path over the
+// window a straight line).
 //
 // Pure functions on plain numbers: no allocation, no model lookups (hot path,
 // once per muscle per window).
