@@ -9,7 +9,13 @@
 
 #include <Simbody.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using namespace SimTK;
 using namespace kneesim;
@@ -27,7 +33,8 @@ ThelenMuscleParams vastusLateralis() {  // seed Table 5 with the Appendix B cons
 
 // One muscle from a ground point to a heavy body on a slider along the path:
 // the body keeps its speed whatever the muscle pulls (1e9 kg), so the path
-// length is L0 + v t.
+// length is L0 + v t; or, with a constant force on the body (the muscle's is
+// 1e-6 of it), L0 + v t + acc t^2 / 2.
 struct SliderRig {
     MultibodySystem sys;
     SimbodyMatterSubsystem matter{sys};
@@ -35,12 +42,13 @@ struct SliderRig {
     MobilizedBody::Slider body;
     ThelenMuscle muscle;
     State s;
-    SliderRig(const ThelenMuscleParams& p, double pathLength_m, double speed_m_per_s) {
+    SliderRig(const ThelenMuscleParams& p, double pathLength_m, double speed_m_per_s, double acc_m_per_s2 = 0) {
         // Slider along ground x; the muscle runs along -x from the body to ground.
         body = MobilizedBody::Slider(matter.Ground(), Transform(), Body::Rigid(MassProperties(1e9, Vec3(0), UnitInertia(1))),
                                      Transform());
         MusclePath path({{GroundIndex, Vec3(-pathLength_m, 0, 0)}, {body.getMobilizedBodyIndex(), Vec3(0)}});
         muscle = ThelenMuscle(forces, matter, p, path);
+        if (acc_m_per_s2 != 0) Force::MobilityConstantForce(forces, body, 0, 1e9 * acc_m_per_s2);
         s = sys.realizeTopology();
         body.setOneU(s, 0, speed_m_per_s);
         sys.realize(s, Stage::Position);
@@ -60,6 +68,34 @@ struct SliderRig {
         sys.realize(s, Stage::Velocity);
     }
 };
+
+ThelenMuscleParams soleus() {  // lower_limb.toml: short fibers, long stiff tendon, large force
+    ThelenMuscleParams p;
+    p.name = "soleus";
+    p.maxIsometricForce_N = 7171.8;
+    p.optimalFiberLength_m = 0.044;
+    p.tendonSlackLength_m = 0.282;
+    p.pennationAtOptimal_rad = 28.3 * Pi / 180;
+    return p;
+}
+ThelenMuscleParams tibialisAnterior() {
+    ThelenMuscleParams p;
+    p.name = "tib_ant";
+    p.maxIsometricForce_N = 1347.4;
+    p.optimalFiberLength_m = 0.068;
+    p.tendonSlackLength_m = 0.241;
+    p.pennationAtOptimal_rad = 9.6 * Pi / 180;
+    return p;
+}
+ThelenMuscleParams gluteusMaximusSuperior() {  // long fibers, short tendon: the stiffest fiber ODE
+    ThelenMuscleParams p;
+    p.name = "glut_max_sup";
+    p.maxIsometricForce_N = 1092.2;
+    p.optimalFiberLength_m = 0.147;
+    p.tendonSlackLength_m = 0.050;
+    p.pennationAtOptimal_rad = 21.9 * Pi / 180;
+    return p;
+}
 
 double l0(const ThelenMuscleParams& p) {  // a path with the fibers near optimal length
     return p.tendonSlackLength_m * 1.02 + p.optimalFiberLength_m * std::cos(p.pennationAtOptimal_rad);
@@ -182,4 +218,235 @@ TEST(MuscleDynamicsInversion, UnreachableForcesSaturateAndZeroForceGivesTheFloor
     EXPECT_EQ(big.excitation, 1.0);
     const ExcitationSolution none = excitationForTendonForce(0.0, rig.start(), 0.01, p);
     EXPECT_EQ(none.excitation, p.minimumActivation);
+}
+
+// ---------------------------------------------------------------------------
+// The window predictor and the excitations and bounds it gives, against the
+// Simbody-integrated ThelenMuscle on a moving path (one window each).
+namespace {
+struct Case {
+    ThelenMuscleParams p;
+    double speed_m_per_s, startActivation;
+};
+std::vector<Case> movingPathCases() {
+    std::vector<Case> cs;
+    for (const ThelenMuscleParams& p : {vastusLateralis(), soleus(), tibialisAnterior(), gluteusMaximusSuperior()})
+        for (double v : {-0.08, -0.03, 0.0, 0.03, 0.08})
+            for (double a : {0.02, 0.1, 0.3, 0.7}) cs.push_back({p, v, a});
+    return cs;
+}
+// The rig in mid-motion: equilibrated at the start activation, then 30 ms with
+// the excitation at that activation while the path moves (the fiber's velocity
+// develops; the window then starts from a state the muscle's own dynamics made).
+SliderRig& preRolled(std::unique_ptr<SliderRig>& rig, const Case& c) {
+    rig = std::make_unique<SliderRig>(c.p, l0(c.p), c.speed_m_per_s);
+    rig->muscle.setActivation(rig->s, c.startActivation);
+    rig->muscle.equilibrate(rig->s);
+    for (int i = 0; i < 3; ++i) rig->stepWindow(c.startActivation, 0.01);
+    return *rig;
+}
+double deliveredForce(const Case& c, double u, double T) {
+    std::unique_ptr<SliderRig> rig;
+    SliderRig& r = preRolled(rig, c);
+    r.stepWindow(u, T);
+    return r.muscle.getTendonForce(r.s);
+}
+std::string describe(const Case& c) {
+    std::ostringstream os;
+    os << c.p.name << " speed " << c.speed_m_per_s << " m/s, a0 " << c.startActivation;
+    return os.str();
+}
+}  // namespace
+
+TEST(MuscleDynamicsInversion, PredictorConvergesToTheFineSolutionOfItsOwnOde) {
+    // The default steps (2 Radau IIA steps of 5 ms) against 4000 (the scheme's
+    // own convergence on the isolated muscle's ODE) over the excitation range.
+    double worst = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        for (double u : {c.p.minimumActivation, 0.05, 0.3, 1.0}) {
+            const double coarse = predictWindow(u, st, 0.01, c.p).tendonForce_N;
+            const double fine = predictWindow(u, st, 0.01, c.p, 4000).tendonForce_N;
+            const double err = std::abs(coarse - fine) / std::max(fine, 0.01 * c.p.maxIsometricForce_N);
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 5e-3) << describe(c) << " u " << u << ": " << coarse << " vs " << fine << " N";
+        }
+    }
+    std::printf("predictor, default steps vs 4000: worst relative force error %.2e\n", worst);
+}
+
+TEST(MuscleDynamicsInversion, PredictorMatchesTheSimbodyIntegratedMuscle) {
+    double worst = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        for (double u : {c.p.minimumActivation, 0.3, 1.0}) {
+            const double predicted = predictWindow(u, st, 0.01, c.p).tendonForce_N;
+            const double real = deliveredForce(c, u, 0.01);
+            const double err = std::abs(predicted - real) / std::max(real, 0.01 * c.p.maxIsometricForce_N);
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 5e-3) << describe(c) << " u " << u << ": predicted " << predicted << ", real " << real;
+        }
+    }
+    std::printf("predictor vs Simbody: worst relative force error %.2e\n", worst);
+}
+
+TEST(MuscleDynamicsInversion, OneWindowDeliversAReachableForceWithinOnePercent) {
+    // F* anywhere in the reachable range (10, 50, 90 % of it), lengthening,
+    // isometric and shortening paths, low to high activation: the excitation
+    // makes the real (Simbody-integrated) muscle deliver F* at the window's end.
+    // Budget: the solve stops at 1e-4 of F*, the predictor is within 5e-3 of
+    // the real muscle (previous test; 2.7e-3 measured), so 0.6 %; the closed
+    // form alone misses by up to ~11 % here.
+    double worst = 0, worstClosedForm = 0;
+    int predictions = 0, solves = 0;
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        const ReachableForces reach = reachableTendonForces(st, 0.01, c.p);
+        for (double theta : {0.1, 0.5, 0.9}) {
+            const double target = reach.min_N + theta * (reach.max_N - reach.min_N);
+            if (target < 0.01 * c.p.maxIsometricForce_N) continue;  // tendon nearly slack: nothing to track
+            const ExcitationSolution e = excitationForTendonForce(target, st, 0.01, c.p);
+            EXPECT_FALSE(e.saturated) << describe(c);
+            predictions += e.predictions;
+            ++solves;
+            const double real = deliveredForce(c, e.excitation, 0.01);
+            const double err = std::abs(real - target) / target;
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 0.006) << describe(c) << " theta " << theta << ": u " << e.excitation << " delivers "
+                                  << real << " N for " << target << " N";
+            const double uCf = closedFormExcitationForTendonForce(target, st, 0.01, c.p).excitation;
+            worstClosedForm = std::max(worstClosedForm, std::abs(deliveredForce(c, uCf, 0.01) - target) / target);
+        }
+    }
+    EXPECT_GT(solves, 100);
+    std::printf("one window: worst |F - F*|/F* %.2e (closed form alone %.2e); %.2f predictions per solve\n", worst,
+                worstClosedForm, double(predictions) / solves);
+}
+
+TEST(MuscleDynamicsInversion, ReachableBoundsBracketWhatFloorAndFullExcitationDeliver) {
+    for (const Case& c : movingPathCases()) {
+        std::unique_ptr<SliderRig> rig;
+        const MuscleWindowStart st = preRolled(rig, c).start();
+        const ReachableForces reach = reachableTendonForces(st, 0.01, c.p);
+        const double tol = 5e-3 * std::max(reach.max_N, 0.01 * c.p.maxIsometricForce_N);
+        const double lo = deliveredForce(c, c.p.minimumActivation, 0.01), hi = deliveredForce(c, 1.0, 0.01);
+        EXPECT_NEAR(reach.min_N, lo, tol) << describe(c);
+        EXPECT_NEAR(reach.max_N, hi, tol) << describe(c);
+        EXPECT_LE(reach.min_N, reach.max_N) << describe(c);
+        // Any excitation in between delivers a force inside the bounds.
+        const double mid = deliveredForce(c, 0.5 * (c.p.minimumActivation + 1), 0.01);
+        EXPECT_GE(mid, reach.min_N - tol) << describe(c);
+        EXPECT_LE(mid, reach.max_N + tol) << describe(c);
+        // MuscleCmc's parametrisation reaches the same bounds.
+        const double aLo = meanActivationForExcitation(st.activation, c.p.minimumActivation, 0.01, c.p);
+        const double aHi = meanActivationForExcitation(st.activation, 1.0, 0.01, c.p);
+        EXPECT_NEAR(tendonForceForMeanActivation(aLo, st, 0.01, c.p), reach.min_N, 1e-9 * c.p.maxIsometricForce_N);
+        EXPECT_NEAR(tendonForceForMeanActivation(aHi, st, 0.01, c.p), reach.max_N, 1e-9 * c.p.maxIsometricForce_N);
+        // A request beyond the bounds saturates at the bound.
+        const ExcitationSolution above = excitationForTendonForce(reach.max_N * 1.05 + 1, st, 0.01, c.p);
+        EXPECT_TRUE(above.saturated) << describe(c);
+        EXPECT_EQ(above.excitation, 1.0) << describe(c);
+        if (reach.min_N > 0.01 * c.p.maxIsometricForce_N) {
+            const ExcitationSolution below = excitationForTendonForce(reach.min_N * 0.95, st, 0.01, c.p);
+            EXPECT_TRUE(below.saturated) << describe(c);
+            EXPECT_EQ(below.excitation, c.p.minimumActivation) << describe(c);
+        }
+    }
+}
+
+namespace kneesim_test {  // the counting operator new: test_external_load_series.cpp
+extern std::atomic<bool> gCountAllocations;
+extern std::atomic<long> gAllocations;
+}  // namespace kneesim_test
+
+TEST(MuscleDynamicsInversion, TheWindowFunctionsMakeNoHeapAllocation) {
+    const Case c{soleus(), 0.03, 0.1};
+    std::unique_ptr<SliderRig> rig;
+    const MuscleWindowStart st = preRolled(rig, c).start();
+    const ThelenMuscleParams& p = c.p;
+    double sum = 0;
+    kneesim_test::gAllocations = 0;
+    kneesim_test::gCountAllocations = true;
+    const double aLo = meanActivationForExcitation(st.activation, p.minimumActivation, 0.01, p);
+    const double aHi = meanActivationForExcitation(st.activation, 1.0, 0.01, p);
+    const double fLo = tendonForceForMeanActivation(aLo, st, 0.01, p);
+    const double fHi = tendonForceForMeanActivation(aHi, st, 0.01, p);
+    const ReachableForces r = reachableTendonForces(st, 0.01, p);
+    for (double theta : {0.0, 0.3, 1.0, 1.2})
+        sum += excitationForTendonForce(fLo + theta * (fHi - fLo), st, 0.01, p).excitation;
+    sum += predictWindow(0.5, st, 0.01, p).tendonForce_N + r.min_N;
+    kneesim_test::gCountAllocations = false;
+    EXPECT_EQ(kneesim_test::gAllocations.load(), 0);
+    EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(MuscleDynamicsInversion, AnAcceleratingPathIsPredictedWithItsAcceleration) {
+    // Path accelerating at +-5 m/s^2 (0.25 mm off the linear extrapolation at the
+    // window's end): the predictor given the acceleration matches the real
+    // muscle as on a steady path, the linear one does not; the excitation for a
+    // reachable F* delivers it.
+    double worstWith = 0, worstLinear = 0, worstDelivered = 0;
+    for (const ThelenMuscleParams& p : {vastusLateralis(), soleus()})
+        for (double v : {-0.03, 0.03})
+            for (double acc : {-5.0, 5.0})
+                for (double a0 : {0.05, 0.3}) {
+                    auto rigAt = [&] {
+                        auto r = std::make_unique<SliderRig>(p, l0(p), v, acc);
+                        r->muscle.setActivation(r->s, a0);
+                        r->muscle.equilibrate(r->s);
+                        for (int i = 0; i < 3; ++i) r->stepWindow(a0, 0.01);
+                        return r;
+                    };
+                    auto rig = rigAt();
+                    MuscleWindowStart st = rig->start();
+                    const MuscleWindowStart linear = st;
+                    st.pathLengtheningAcceleration_m_per_s2 = acc;
+                    const double u = 0.3;
+                    rig->stepWindow(u, 0.01);
+                    const double real = rig->muscle.getTendonForce(rig->s);
+                    const double scale = std::max(real, 0.01 * p.maxIsometricForce_N);
+                    const double errWith = std::abs(predictWindow(u, st, 0.01, p).tendonForce_N - real) / scale;
+                    const double errLinear = std::abs(predictWindow(u, linear, 0.01, p).tendonForce_N - real) / scale;
+                    EXPECT_LT(errWith, 5e-3) << p.name << " v " << v << " acc " << acc << " a0 " << a0;
+                    worstWith = std::max(worstWith, errWith);
+                    worstLinear = std::max(worstLinear, errLinear);
+                    const ReachableForces reach = reachableTendonForces(st, 0.01, p);
+                    const double target = 0.5 * (reach.min_N + reach.max_N);
+                    const ExcitationSolution e = excitationForTendonForce(target, st, 0.01, p);
+                    auto rig2 = rigAt();
+                    rig2->stepWindow(e.excitation, 0.01);
+                    const double err = std::abs(rig2->muscle.getTendonForce(rig2->s) - target) / target;
+                    EXPECT_LT(err, 0.006) << p.name << " v " << v << " acc " << acc << " a0 " << a0;
+                    worstDelivered = std::max(worstDelivered, err);
+                }
+    EXPECT_GT(worstLinear, 4 * worstWith);
+    std::printf("accelerating path: predictor error %.2e with the acceleration, %.2e linear; delivered %.2e\n",
+                worstWith, worstLinear, worstDelivered);
+}
+
+TEST(MuscleDynamicsInversion, ASlackTendonAtTheFloorActivationStaysFinite) {
+    // Found in the knee-flexion task with a swinging hip: gluteus maximus
+    // inferior (Table 25) lengthening at 41 mm/s with a just-slack tendon at the
+    // floor activation, where Eq 14's extrapolated slope makes the fiber ODE so
+    // stiff that the Radau Newton iterations diverged into NaN.
+    ThelenMuscleParams p;
+    p.name = "gluteus_maximus_inferior";
+    p.maxIsometricForce_N = 1052.2;
+    p.optimalFiberLength_m = 0.167;
+    p.tendonSlackLength_m = 0.070;
+    p.pennationAtOptimal_rad = 21.9 * SimTK::Pi / 180;
+    const MuscleWindowStart s{0.01, 0.187026, 0.245781, 0.0414677};
+    double previous = -1;
+    for (double u : {0.01, 0.02, 0.1, 0.5, 1.0}) {
+        const WindowPrediction w = predictWindow(u, s, 0.01, p);
+        ASSERT_TRUE(std::isfinite(w.tendonForce_N) && std::isfinite(w.fiberLength_m)) << "u " << u;
+        EXPECT_GE(w.tendonForce_N, previous) << "more excitation, no less force; u " << u;
+        previous = w.tendonForce_N;
+    }
+    const ReachableForces r = reachableTendonForces(s, 0.01, p);
+    EXPECT_TRUE(std::isfinite(r.min_N) && std::isfinite(r.max_N));
+    EXPECT_LE(r.min_N, r.max_N);
 }
