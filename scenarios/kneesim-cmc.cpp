@@ -35,9 +35,28 @@ std::string toolsDirectory() {
     return (fs::path(defaultModelDirectory()).parent_path() / "tools").string();
 }
 
+// A JSON string literal's contents: quotes, backslashes and control
+// characters escaped (Simbody's messages span lines).
+std::string jsonEscape(const std::string& in) {
+    std::string out;
+    for (char c : in) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 void writeSummary(const std::string& dir, const std::string& modelFile, const std::string& mode,
-                  const KneeFlexionTaskOptions& o, const CmcRecorder& rec, double simulated_s, double wall_s,
-                  const std::string& failure) {
+                  const KneeFlexionTaskOptions& o, double window_s, const CmcRecorder& rec, double simulated_s,
+                  double wall_s, const std::string& failure) {
     const std::vector<CmcTrackingSummary> all = rec.summarize(0.0);
     std::ostringstream md, js;
     md << "# CMC knee-flexion task\n\nModel: `" << modelFile << "`  \nCapacity mode: " << mode
@@ -49,7 +68,7 @@ void writeSummary(const std::string& dir, const std::string& modelFile, const st
     if (!failure.empty()) md << "**FAILED:** " << failure << "\n\n";
     md << "| coordinate | mean abs error | RMS error | max abs error | max abs reserve | RMS reserve |\n"
           "|---|---|---|---|---|---|\n";
-    js << "{\n  \"model\": \"" << modelFile << "\",\n  \"capacity_mode\": \"" << mode << "\",\n  \"simulated_s\": "
+    js << "{\n  \"model\": \"" << jsonEscape(modelFile) << "\",\n  \"capacity_mode\": \"" << mode << "\",\n  \"simulated_s\": "
        << simulated_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"windows\": " << rec.numWindows()
        << ",\n  \"failed\": " << (failure.empty() ? "false" : "true") << ",\n  \"tracking\": [";
     for (size_t k = 0; k < all.size(); ++k) {
@@ -64,9 +83,10 @@ void writeSummary(const std::string& dir, const std::string& modelFile, const st
            << ", \"max_abs_error\": " << s.maxAbsError << ", \"max_abs_reserve\": " << s.maxAbsReserve
            << ", \"rms_reserve\": " << s.rmsReserve << "}";
     }
-    js << "\n  ]" << (failure.empty() ? "" : ",\n  \"failure\": \"" + failure + "\"") << "\n}\n";
+    js << "\n  ]" << (failure.empty() ? "" : ",\n  \"failure\": \"" + jsonEscape(failure) + "\"") << "\n}\n";
     md << "\nFiles: states.sto, kinematics.sto, excitations.sto, activations.sto, muscle_forces.sto, "
-          "ligament_forces.sto, contact.sto, tracking.sto, reserves.sto, optimizer.sto (one row per 10 ms window).\n";
+          "ligament_forces.sto, contact.sto, tracking.sto, reserves.sto, optimizer.sto (one row per "
+       << window_s * 1000 << " ms window).\n";
     writeTextFileAtomically((std::filesystem::path(dir) / "summary.md").string(), md.str());
     writeTextFileAtomically((std::filesystem::path(dir) / "summary.json").string(), js.str());
 }
@@ -192,14 +212,17 @@ int main(int argc, char** argv) {
             lo.requiredSpan = TimeSpan{0.0, duration_s};
             addExternalLoadSeries(*model, loadBody, loadFile, lc, lo);
         }
-        cmc = std::make_unique<MuscleCmc>(*model, std::move(targets), settings);
-        s = kneeFlexionTaskInitialState(*model, task);
+        cmc = std::make_unique<MuscleCmc>(*model, targets, settings);
+        s = kneeFlexionTaskInitialState(*model, task, &targets);
     } catch (const InputError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 2;
     } catch (const std::invalid_argument& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 2;
+    } catch (const std::exception& e) {  // e.g. a muscle with no fiber equilibrium at the start posture
+        std::cerr << "error: setting up the task: " << e.what() << "\n";
+        return 1;
     }
     CmcRecorder rec(*model, *cmc);
     std::string failure;
@@ -222,8 +245,13 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "\n");
-    rec.write(outDir);
-    writeSummary(outDir, modelFile, mode, task, rec, s.getTime(), wall, failure);
+    try {
+        rec.write(outDir);
+        writeSummary(outDir, modelFile, mode, task, settings.window_s, rec, s.getTime(), wall, failure);
+    } catch (const std::exception& e) {
+        std::cerr << "error: writing the results to " << outDir << ": " << e.what() << "\n";
+        return 1;
+    }
     if (!noPlots) {
         std::string cmd = "/usr/bin/python3 \"" + toolsDirectory() + "/plot_cmc.py\" \"" + outDir + "\" > /dev/null";
         if (std::system(cmd.c_str()) != 0)

@@ -88,7 +88,10 @@ TEST(CmcKneeFlexion, PlainCapacitiesCannotExtendTheKneeWithMuscles) {
     const TaskRun r = runTask(AccelerationCapacity::Mode::Plain, 0.6);
     const CmcTrackingSummary& knee = r.summary[0];
     const bool failed = !r.failure.empty();
-    EXPECT_TRUE(failed || knee.meanAbsError > 2.0 || knee.maxAbsReserve > 5.0)
+    // Either the optimization itself finds no muscle solution, or the reserve
+    // (not a muscle) extends the knee: any other failure is a different bug.
+    EXPECT_TRUE((failed && r.failure.find("static optimization") != std::string::npos) || knee.maxAbsReserve > 5.0)
+        << r.failure << "\n"
         << "plain CMC tracked like the constrained one: mean error " << knee.meanAbsError << " deg, reserve max "
         << knee.maxAbsReserve << " N m";
 }

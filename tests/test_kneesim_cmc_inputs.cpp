@@ -1,7 +1,9 @@
 // Bad input to CMC (library and the kneesim-cmc program): each names the input
 // and, where there is one, the time; the program exits non-zero and keeps what
 // it computed.
+#include "kneesim/CmcRecorder.h"
 #include "kneesim/InputError.h"
+#include "kneesim/StoTable.h"
 #include "kneesim/KneeFlexionTask.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/MuscleCmc.h"
@@ -113,4 +115,68 @@ TEST(MuscleCmcInputs, AnInfeasibleWindowWithoutReservesFailsWithItsTimeAndKeepsT
     std::stringstream ss;
     ss << md.rdbuf();
     EXPECT_NE(ss.str().find("FAILED"), std::string::npos);
+}
+
+namespace {
+// A knee target that turns NaN from t_bad on (a corrupt input discovered late).
+struct TurnsNaN : SimTK::Function {
+    double tBad;
+    explicit TurnsNaN(double t) : tBad(t) {}
+    double calcValue(const SimTK::Vector& x) const override { return x[0] >= tBad ? NAN : 5 * SimTK::Pi / 180; }
+    double calcDerivative(const SimTK::Array_<int>&, const SimTK::Vector& x) const override {
+        return x[0] >= tBad ? NAN : 0.0;
+    }
+    int getArgumentSize() const override { return 1; }
+    int getMaxDerivativeOrder() const override { return 3; }
+};
+}  // namespace
+
+TEST(MuscleCmcInputs, AMidRunFailureNamesItsTimeAndKeepsTheWindowsBeforeIt) {
+    KneeModel model(loadModelSpec(kModel));
+    KneeFlexionTaskOptions o;
+    std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(model, o);
+    targets[0].trajectory = std::make_shared<TurnsNaN>(0.055);  // the window at 0.05 s looks ahead to 0.06 s (Eq 17)
+    MuscleCmc cmc(model, targets);
+    SimTK::State s = kneeFlexionTaskInitialState(model, o, &targets);
+    CmcRecorder rec(model, cmc);
+    cmc.initializeActivations(s);
+    try {
+        cmc.run(s, 0.2, [&](const SimTK::State& st, const MuscleCmcWindow& w) { rec.record(st, w, 0.0); });
+        FAIL() << "no error";
+    } catch (const CmcError& e) {
+        EXPECT_NEAR(e.time(), 0.05, 1e-9);
+        EXPECT_NE(std::string(e.what()).find("knee_flexion"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("t = 0.05 s"), std::string::npos) << e.what();
+    }
+    // Windows 0-4 solved, then the failing one is recorded as such.
+    ASSERT_EQ(rec.numWindows(), 6);
+    const std::string dir = kTmp + "/midrun";
+    std::filesystem::remove_all(dir);
+    rec.write(dir);
+    const StoTable opt = readStoFile(dir + "/optimizer.sto");
+    ASSERT_EQ(opt.numRows(), 6);
+    const std::vector<double> ok = opt.column("success");
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(ok[i], 1.0) << i;
+    EXPECT_EQ(ok[5], 0.0);
+}
+
+TEST(MuscleCmcInputs, TargetsFromAFileSetTheStartingPosture) {
+    // A motion file that starts at 20 deg (not the built-in sine's 5 deg): the
+    // run starts there, so the first window has no error to correct.
+    std::filesystem::create_directories(kTmp);
+    const std::string p = kTmp + "/start20.mot";
+    {
+        std::ofstream f(p);
+        f << "targets\nversion=1\ninDegrees=yes\nendheader\ntime\tknee_flexion\n";
+        for (int i = 0; i <= 30; ++i) f << i * 0.01 << "\t" << 20 + 10 * std::sin(SimTK::Pi * i * 0.01) << "\n";
+    }
+    const std::string out = kTmp + "/start20";
+    const Result r = runProgram("--duration 0.2 --targets " + p + " --out " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const StoTable tr = readStoFile(out + "/tracking.sto");
+    EXPECT_NEAR(tr.column("knee_flexion_value")[0], 20.0, 1e-6);
+    EXPECT_LT(std::abs(tr.column("knee_flexion_error")[0]), 1e-6);
+    double worst = 0;
+    for (double e : tr.column("knee_flexion_error")) worst = std::max(worst, std::abs(e));
+    EXPECT_LT(worst, 1.0);  // deg
 }

@@ -86,7 +86,8 @@ std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFl
     return t;
 }
 
-SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexionTaskOptions& o) {
+SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexionTaskOptions& o,
+                                         const std::vector<MuscleCmcTarget>* targets) {
     SimTK::State s = model.system().getDefaultState();
     auto set = [&](const char* name, double value) {
         const KneeModel::Coordinate& c = model.findCoordinate(name);
@@ -100,6 +101,12 @@ SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexi
     set("ankle_angle", o.ankleAngle_deg * kDeg);
     const SimTK::Vector t0(1, 0.0);
     const SimTK::Array_<int> d1(1, 0);
+    if (targets)
+        for (const MuscleCmcTarget& t : *targets) {  // start on the tracked trajectories
+            const KneeModel::Coordinate& c = model.findCoordinate(t.coordinate);
+            s.updQ()[model.qIndex(s, c)] = c.sign * t.trajectory->calcValue(t0);
+            s.updU()[model.uIndex(s, c)] = c.sign * t.trajectory->calcDerivative(d1, t0);
+        }
     for (const auto& p : o.prescribed) {  // start on the prescribed motion
         const KneeModel::Coordinate& c = model.findCoordinate(p.first);
         s.updQ()[model.qIndex(s, c)] = c.sign * p.second->calcValue(t0);

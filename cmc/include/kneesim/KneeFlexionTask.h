@@ -54,7 +54,10 @@ double kneeFlexionTaskTarget_deg(const KneeFlexionTaskOptions& o, double t_s);
 std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFlexionTaskOptions& o);
 
 /// The task's initial state: posture at t = 0, muscles in equilibrium (CMC's
-/// initializeActivations then sets activations and settles the knee).
-SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexionTaskOptions& o);
+/// initializeActivations then sets activations and settles the knee). With
+/// `targets` (e.g. read from a motion file), each tracked coordinate starts at
+/// its target's value and speed at t = 0 instead of the built-in sine's.
+SimTK::State kneeFlexionTaskInitialState(const KneeModel& model, const KneeFlexionTaskOptions& o,
+                                         const std::vector<MuscleCmcTarget>* targets = nullptr);
 
 }  // namespace kneesim
