@@ -232,10 +232,12 @@ void KneeModel::addCoordinateDamper(const SimTK::MobilizedBody& b, int mobilizer
 }
 
 void KneeModel::holdMobilizer(const std::string& bodyName) {
-    SimTK::MobilizedBody& b = bodies_.at(bodyName);
-    SimTK::State probe = system_.getDefaultState();
-    const int nu = b.getNumU(probe);
-    for (int u = 0; u < nu; ++u) SimTK::Constraint::ConstantSpeed(b, SimTK::MobilizerUIndex(u), 0.0);
+    // A default acceleration-level lock prescribes udot = 0 for every u of the
+    // mobilizer. Prescribed motion costs nothing in the forward dynamics, while
+    // the same hold as ConstantSpeed constraints added one Lagrange multiplier
+    // per u to every realization (G M^-1 G^T formed and factored each time) and
+    // to every calcAcceleration() of the acceleration capacities.
+    bodies_.at(bodyName).lockByDefault(SimTK::Motion::Acceleration);
     system_.realizeTopology();
 }
 

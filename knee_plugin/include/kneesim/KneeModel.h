@@ -86,7 +86,8 @@ public:
 
     /// Hold every coordinate of a body's mobilizer at its current speed (udot =
     /// 0; with zero speed the body stays put), e.g. a fixed pelvis and a hip held
-    /// at an angle while CMC drives the knee. Enabled constraints; call before
+    /// at an angle while CMC drives the knee. A default lock of the mobilizer at
+    /// acceleration level (prescribed udot, no constraint equations); call before
     /// making states (re-realizes topology).
     void holdMobilizer(const std::string& bodyName);
 
