@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace kneesim;
 
@@ -83,5 +84,77 @@ TEST(StaticOptimizer, ReportsInfeasibleDemands) {
     StaticOptimizationResult r = opt.solve(p);
     EXPECT_FALSE(r.success);
     EXPECT_FALSE(r.status.empty());
+    EXPECT_TRUE(r.usedIpopt);  // the dual method detects the unbounded dual; Ipopt names the failure
     EXPECT_THROW(opt.solve(StaticOptimizationProblem{}), std::invalid_argument);
+}
+
+TEST(StaticOptimizer, TheExactDualMethodAgreesWithIpoptOnCmcSizedProblems) {
+    // 44 muscles and 2 reserves against 2 accelerations, as in the knee task:
+    // random capacities, volume weights and activation windows, demands from
+    // inside the reachable set so each problem is feasible; many bounds active.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(0, 1);
+    StaticOptimizer exact, ipopt;
+    ipopt.setUseIpoptOnly(true);
+    for (int trial = 0; trial < 40; ++trial) {
+        StaticOptimizationProblem p;
+        p.n = 46; p.m = 2;
+        for (int i = 0; i < p.n; ++i) {
+            const bool reserve = i >= 44;
+            p.weight.push_back(reserve ? 1.0 : 0.1 + 3 * U(rng));
+            const double lo = reserve ? -1e4 : 0.01 + 0.4 * U(rng);
+            p.lower.push_back(lo);
+            p.upper.push_back(reserve ? 1e4 : std::min(1.0, lo + 0.05 + 0.5 * U(rng)));
+        }
+        p.A.resize(size_t(p.n) * p.m);
+        for (int j = 0; j < p.m; ++j)
+            for (int i = 0; i < p.n; ++i)
+                p.A[size_t(j) * p.n + i] = i >= 44 ? (i - 44 == j ? 0.5 : 0.05) : 400 * (U(rng) - 0.5);
+        p.b.assign(p.m, 0.0);
+        for (int j = 0; j < p.m; ++j)
+            for (int i = 0; i < 44; ++i) {
+                const double x = p.lower[i] + (trial % 3 == 0 ? U(rng) : 0.5) * (p.upper[i] - p.lower[i]);
+                p.b[j] += p.A[size_t(j) * p.n + i] * x * (trial % 4 == 1 ? 3.0 : 1.0);  // some need reserves
+            }
+        const StaticOptimizationResult a = exact.solve(p), b = ipopt.solve(p);
+        ASSERT_TRUE(a.success) << trial << ": " << a.status;
+        ASSERT_TRUE(b.success) << trial << ": " << b.status;
+        EXPECT_FALSE(a.usedIpopt) << trial;
+        EXPECT_TRUE(b.usedIpopt) << trial;
+        EXPECT_LE(a.iterations, 30) << trial;
+        EXPECT_LT(a.constraintViolation, 1e-8 * (1 + std::abs(p.b[0]) + std::abs(p.b[1]))) << trial;
+        for (int i = 0; i < p.n; ++i) {
+            EXPECT_GE(a.x[i], p.lower[i]) << trial << " " << i;
+            EXPECT_LE(a.x[i], p.upper[i]) << trial << " " << i;
+        }
+        // Optimality certificate (KKT): multipliers lambda fitted on the free
+        // variables (2 w_i x_i = (A^T lambda)_i) must fit them all, and every
+        // variable at a bound must want to go past it.
+        double S[2][2] = {{0, 0}, {0, 0}}, r[2] = {0, 0};
+        int nFree = 0;
+        auto isFree = [&](int i) { return a.x[i] > p.lower[i] + 1e-9 && a.x[i] < p.upper[i] - 1e-9; };
+        for (int i = 0; i < p.n; ++i) {
+            if (!isFree(i)) continue;
+            ++nFree;
+            for (int j = 0; j < 2; ++j) {
+                r[j] += p.A[size_t(j) * p.n + i] * 2 * p.weight[i] * a.x[i];
+                for (int k = 0; k < 2; ++k) S[j][k] += p.A[size_t(j) * p.n + i] * p.A[size_t(k) * p.n + i];
+            }
+        }
+        ASSERT_GE(nFree, 2) << trial;
+        const double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+        const double l0 = (S[1][1] * r[0] - S[0][1] * r[1]) / det, l1 = (S[0][0] * r[1] - S[1][0] * r[0]) / det;
+        for (int i = 0; i < p.n; ++i) {
+            const double grad = 2 * p.weight[i] * a.x[i] - (p.A[i] * l0 + p.A[size_t(p.n) + i] * l1);
+            const double tol = 1e-7 * (1 + std::abs(2 * p.weight[i] * a.x[i]));
+            if (isFree(i)) EXPECT_NEAR(grad, 0, tol) << trial << " " << i;
+            else if (a.x[i] <= p.lower[i] + 1e-9) EXPECT_GE(grad, -tol) << trial << " " << i;
+            else EXPECT_LE(grad, tol) << trial << " " << i;
+        }
+        // Ipopt stops at its tolerance (A x = b to ~1e-6 relative; with reserves
+        // of weight 1 in the hundreds that moves the cost by up to ~1e-2): the
+        // same solution within that.
+        EXPECT_NEAR(a.cost, b.cost, 1e-3 * (1 + b.cost)) << trial;
+        for (int i = 0; i < p.n; ++i) EXPECT_NEAR(a.x[i], b.x[i], 1e-4 * (1 + std::abs(b.x[i]))) << trial << " " << i;
+    }
 }

@@ -7,9 +7,12 @@
 //     subject to  A x = b                              (desired accelerations,
 //                                                       linear in the controls)
 //                 lower_i <= x_i <= upper_i            (activation bounds)
-// solved with Ipopt (interior point; exact Hessian 2 diag(w); constant
-// Jacobian A). One Ipopt application is created and kept; each solve can warm
-// start from the previous solution.
+// solved exactly through its dual (Newton on the m multipliers of A x = b, each
+// x_i the clamped minimizer of its own term; warm started from the previous
+// multipliers), with Ipopt (interior point; exact Hessian 2 diag(w); constant
+// Jacobian A) as the fallback when that does not converge, e.g. for an
+// infeasible demand, whose status Ipopt names. One Ipopt application is created
+// and kept; its solves warm start from the previous solution.
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +34,7 @@ struct StaticOptimizationResult {
     double cost = 0;
     double constraintViolation = 0;       ///< max |A x - b|
     int iterations = 0;
+    bool usedIpopt = false;               ///< the exact dual method did not converge (or was skipped)
 };
 
 class StaticOptimizer {
@@ -43,6 +47,9 @@ public:
     /// Solve; `warmStart` (size n) is the starting point if given, else the
     /// previous solution when the sizes match, else the bounds' midpoints.
     StaticOptimizationResult solve(const StaticOptimizationProblem& p, const std::vector<double>* warmStart = nullptr);
+
+    /// Skip the exact dual method and solve with Ipopt only (for comparisons).
+    void setUseIpoptOnly(bool ipoptOnly);
 
 private:
     struct Impl;
