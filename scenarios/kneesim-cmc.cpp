@@ -147,6 +147,21 @@ int main(int argc, char** argv) {
         if (std::system(cmd.c_str()) != 0)
             std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
     }
+    {
+        const MuscleCmcStats& st = cmc->stats();
+        const double T = s.getTime() > 0 ? s.getTime() : 1.0;
+        const double cpu = st.desiredAccelerations_s + st.linearize_s + st.bounds_s + st.optimize_s +
+                           st.excitations_s + st.integrate_s;
+        std::printf("windows %d, CPU s per simulated s: %.3f in windows (linearize %.3f, bounds %.3f, optimize %.3f, "
+                    "excitations %.3f, integrate %.3f)\n",
+                    st.windows, cpu / T, st.linearize_s / T, st.bounds_s / T, st.optimize_s / T,
+                    st.excitations_s / T, st.integrate_s / T);
+        std::printf("integration per simulated s: %.0f realizations, %.0f steps taken, %.0f attempted, %.0f error-test "
+                    "failures; %.1f us CPU per realization; %.1f optimizer iterations per window, %d Ipopt fallbacks\n",
+                    st.realizations / T, st.stepsTaken / T, st.stepsAttempted / T, st.errorTestFailures / T,
+                    st.realizations ? 1e6 * st.integrate_s / st.realizations : 0.0,
+                    st.windows ? double(st.optimizerIterations) / st.windows : 0.0, st.ipoptFallbacks);
+    }
     const std::vector<CmcTrackingSummary> sum = rec.summarize(0.0);
     for (const auto& x : sum)
         std::printf("%-16s mean abs error %.3f %s, max %.3f; reserve max %.3f %s\n", x.coordinate.c_str(),

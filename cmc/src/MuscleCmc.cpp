@@ -6,9 +6,18 @@
 #include "kneesim/ThelenMuscle.h"
 
 #include <cmath>
+#include <ctime>
 #include <sstream>
 
 namespace kneesim {
+
+namespace {
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+}  // namespace
 
 MuscleCmcError::MuscleCmcError(double time, const std::string& cause)
     : std::runtime_error([&] {
@@ -116,6 +125,12 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     const int M = model_.getNumMuscles(), K = int(coords_.size());
     MuscleCmcWindow& w = window_;
     w.time = t;
+    double clock0 = cpuSeconds(), clock1;
+    auto lap = [&](double& into) {
+        clock1 = cpuSeconds();
+        into += clock1 - clock0;
+        clock0 = clock1;
+    };
     // 1. Eq 17, in the user's sign; the mobility's acceleration is sign times it.
     SimTK::Vector tt(1, t), tT(1, t + T);
     static const SimTK::Array_<int> d1(1, 0), d2(2, 0);
@@ -132,8 +147,10 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
             throw MuscleCmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
                                         "' is not finite (NaN in its trajectory or in the state)");
     }
+    lap(stats_.desiredAccelerations_s);
     // 2. Linearization.
     linearize(s);
+    lap(stats_.linearize_s);
     // 3. Static optimization over activations (and reserve controls).
     const int n = M + K;
     for (int k = 0; k < K; ++k) problem_.b[k] = coords_[k].sign * w.desiredAcceleration[k] - udot0_[k];
@@ -162,7 +179,11 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     }
     for (int k = 0; k < K; ++k)
         for (int j = 0; j < K; ++j) problem_.A[size_t(k) * n + M + j] = R_(k, j) * targets_[j].reserveOptimalForce;
+    lap(stats_.bounds_s);
     const StaticOptimizationResult r = optimizer_.solve(problem_);
+    lap(stats_.optimize_s);
+    stats_.optimizerIterations += r.iterations;
+    stats_.ipoptFallbacks += r.usedIpopt ? 1 : 0;
     w.optimizerStatus = r.status;
     w.optimizerSuccess = r.success;
     w.optimizerIterations = r.iterations;
@@ -188,6 +209,8 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         reserves_[k].setForce(s, g);
         w.reserve[k] = coords_[k].sign * g;
     }
+    lap(stats_.excitations_s);
+    ++stats_.windows;
     return w;
 }
 
@@ -242,6 +265,7 @@ void MuscleCmc::initializeActivations(SimTK::State& s) {
 }
 
 void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
+    const double clock0 = cpuSeconds();
     SimTK::RungeKuttaMersonIntegrator integ(model_.system());
     integ.setAccuracy(settings_.integratorAccuracy);
     integ.setReturnEveryInternalStep(false);
@@ -253,6 +277,11 @@ void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
         throw MuscleCmcError(integ.getTime(), std::string("integration failed: ") + e.what());
     }
     s = integ.getState();
+    stats_.realizations += integ.getNumRealizations();
+    stats_.stepsTaken += integ.getNumStepsTaken();
+    stats_.stepsAttempted += integ.getNumStepsAttempted();
+    stats_.errorTestFailures += integ.getNumErrorTestFailures();
+    stats_.integrate_s += cpuSeconds() - clock0;
 }
 
 void MuscleCmc::run(SimTK::State& s, double tEnd, const Observer& observe) {

@@ -71,6 +71,22 @@ struct MuscleCmcWindow {
     int saturatedMuscles = 0;        ///< muscles whose force is out of reach in one window
 };
 
+/// Where a run's time goes (process CPU seconds, summed over windows) and how
+/// much the forward integration works; reset by resetStats().
+struct MuscleCmcStats {
+    int windows = 0;
+    double desiredAccelerations_s = 0;  ///< step 1
+    double linearize_s = 0;             ///< step 2: capacities, udot0, reserve capacities
+    double bounds_s = 0;                ///< step 3 set-up: reachable forces per muscle
+    double optimize_s = 0;              ///< step 3: the static optimization
+    double excitations_s = 0;           ///< step 4: dynamics inversion
+    double integrate_s = 0;             ///< step 5: forward integration
+    long long realizations = 0;         ///< integrator realizations (derivative evaluations)
+    long long stepsTaken = 0, stepsAttempted = 0, errorTestFailures = 0;
+    long long optimizerIterations = 0;
+    int ipoptFallbacks = 0;             ///< windows whose optimization needed Ipopt
+};
+
 /// A window that cannot be solved or integrated; what() names the time and the
 /// cause. The windows recorded so far stay with the caller's observer.
 class MuscleCmcError : public std::runtime_error {
@@ -111,6 +127,9 @@ public:
     /// reserves in `s` (public for tests and benchmarks).
     const MuscleCmcWindow& solveWindow(SimTK::State& s);
 
+    const MuscleCmcStats& stats() const { return stats_; }
+    void resetStats() { stats_ = MuscleCmcStats(); }
+
 private:
     void linearize(const SimTK::State& s);
     void integrateWindow(SimTK::State& s, double t1);
@@ -124,6 +143,7 @@ private:
     StaticOptimizer optimizer_;
     StaticOptimizationProblem problem_;
     MuscleCmcWindow window_;
+    MuscleCmcStats stats_;
     std::vector<double> volumeWeight_, activeForce_N_, passiveForce_N_;
     // Workspaces (sized once).
     std::vector<SimTK::UIndex> trackedU_;
