@@ -42,6 +42,27 @@ const GaussLegendre& gl() {
 
 inline Vec3 mul(const Vec3& a, const Vec3& b) { return Vec3(a[0] * b[0], a[1] * b[1], a[2] * b[2]); }
 
+// Arc length of theta -> r * (cos(theta) e1 + sin(theta) e2) over [th1, th2]
+// by Gauss-Legendre. With phi = theta - mid and the basis turned to mid
+// (E1 = cos(mid) e1 + sin(mid) e2, E2 = -sin(mid) e1 + cos(mid) e2) the tangent
+// is r * (cos(phi) E2 - sin(phi) E1), so the symmetric nodes +-phi share one
+// sincos and the squared norms come from three dot products.
+double arcLength(const Vec3& e1, const Vec3& e2, double th1, double th2, const Vec3& r) {
+    const GaussLegendre& g = gl();
+    const double half = 0.5 * (th2 - th1), mid = 0.5 * (th1 + th2);
+    const double cm = std::cos(mid), sm = std::sin(mid);
+    const Vec3 R1 = mul(r, cm * e1 + sm * e2), R2 = mul(r, cm * e2 - sm * e1);
+    const double a = ~R2 * R2, c = ~R1 * R1, b2 = 2 * (~R1 * R2);
+    double arc = 0;
+    for (int k = kGL / 2; k < kGL; ++k) {  // x[k] > 0; its mirror x[kGL-1-k] = -x[k]
+        const double phi = half * g.x[k];
+        const double cp = std::cos(phi), sp = std::sin(phi);
+        const double base = cp * cp * a + sp * sp * c, cross = cp * sp * b2;
+        arc += g.w[k] * (std::sqrt(std::max(base - cross, 0.0)) + std::sqrt(std::max(base + cross, 0.0)));
+    }
+    return arc * half;
+}
+
 // Length-only evaluation; fills T1/T2/arc when active.
 WrapResult evalEllipsoid(const Vec3& p, const Vec3& b, const Vec3& r) {
     WrapResult res;
@@ -69,15 +90,7 @@ WrapResult evalEllipsoid(const Vec3& p, const Vec3& b, const Vec3& r) {
     res.active = true;
     res.T1 = mul(r, std::cos(th1) * e1 + std::sin(th1) * e2);
     res.T2 = mul(r, std::cos(th2) * e1 + std::sin(th2) * e2);
-    const GaussLegendre& g = gl();
-    const double half = 0.5 * arcAng, mid = 0.5 * (th1 + th2);
-    double arc = 0;
-    for (int k = 0; k < kGL; ++k) {
-        const double th = mid + half * g.x[k];
-        const Vec3 t = mul(r, -std::sin(th) * e1 + std::cos(th) * e2);
-        arc += g.w[k] * t.norm();
-    }
-    res.arcLength = arc * half;
+    res.arcLength = arcLength(e1, e2, th1, th2, r);
     res.length = (p - res.T1).norm() + res.arcLength + (b - res.T2).norm();
     return res;
 }
