@@ -147,7 +147,7 @@ public:
     // getCacheEntry() insists on the subsystem having reached Position, which
     // it has not while its own realizePosition() runs.
     const ContactCache& getCache(const State& s) const {
-        ContactCache& cc = Value<ContactCache>::updDowncast(s.updCacheEntry(forcesIx_, cacheIx_));
+        ContactCache& cc = static_cast<Value<ContactCache>&>(s.updCacheEntry(forcesIx_, cacheIx_)).upd();
         if (!s.isCacheValueRealized(forcesIx_, cacheIx_)) {
             compute(s, cc);
             s.markCacheValueRealized(forcesIx_, cacheIx_);

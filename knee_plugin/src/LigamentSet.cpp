@@ -138,8 +138,8 @@ public:
     // ---- caches ------------------------------------------------------------
     const PosCache& ensurePos(const State& s) const {
         if (s.isCacheValueRealized(subsys, posCE))
-            return Value<PosCache>::downcast(s.getCacheEntry(subsys, posCE)).get();
-        PosCache& pc = Value<PosCache>::updDowncast(s.updCacheEntry(subsys, posCE)).upd();
+            return static_cast<const Value<PosCache>&>(s.getCacheEntry(subsys, posCE)).get();
+        PosCache& pc = static_cast<Value<PosCache>&>(s.updCacheEntry(subsys, posCE)).upd();
         for (std::size_t j = 0; j < bodies.size(); ++j) pc.X_GB[j] = bodies[j].getBodyTransform(s);
         for (int i = 0; i < int(bundles.size()); ++i) {
             const LigamentBundle& L = bundles[i];
@@ -162,9 +162,9 @@ public:
 
     const VelCache& ensureVel(const State& s) const {
         if (s.isCacheValueRealized(subsys, velCE))
-            return Value<VelCache>::downcast(s.getCacheEntry(subsys, velCE)).get();
+            return static_cast<const Value<VelCache>&>(s.getCacheEntry(subsys, velCE)).get();
         const PosCache& pc = ensurePos(s);
-        VelCache& vc = Value<VelCache>::updDowncast(s.updCacheEntry(subsys, velCE)).upd();
+        VelCache& vc = static_cast<Value<VelCache>&>(s.updCacheEntry(subsys, velCE)).upd();
         for (std::size_t j = 0; j < bodies.size(); ++j) vc.V_GB[j] = bodies[j].getBodyVelocity(s);
         // velocity of the material point of body slot j now at p_G (Ground)
         auto vel = [&](int j, const Vec3& p_G) {

@@ -98,9 +98,17 @@ void MusclePath::calcGeometry(const SimbodyMatterSubsystem& matter, const State&
     check();
     const int np = int(points_.size());
     if (int(g.point_G.size()) != np) g.point_G.resize(np);
+    if (int(g.origin_G.size()) != np) g.origin_G.resize(np);
     if (int(g.segment.size()) != np - 1) g.segment.resize(np - 1);
-    for (int i = 0; i < np; ++i)
-        g.point_G[i] = matter.getMobilizedBody(points_[i].body).getBodyTransform(s) * points_[i].station_B;
+    // One body-transform lookup per run of points on the same body (each lookup
+    // goes through the State's cache checks).
+    const Transform* X_GB = nullptr;
+    for (int i = 0; i < np; ++i) {
+        if (i == 0 || points_[i].body != points_[i - 1].body)
+            X_GB = &matter.getMobilizedBody(points_[i].body).getBodyTransform(s);
+        g.point_G[i] = *X_GB * points_[i].station_B;
+        g.origin_G[i] = X_GB->p();
+    }
     double L = 0;
     for (int i = 0; i < np - 1; ++i) {
         PathSegmentGeometry& sg = g.segment[i];
@@ -108,7 +116,8 @@ void MusclePath::calcGeometry(const SimbodyMatterSubsystem& matter, const State&
         const Vec3& B = g.point_G[i + 1];
         sg.wrap = -1;
         for (int w : segmentWraps_[i]) {
-            const Transform X_GW = matter.getMobilizedBody(wrapBody(w)).getBodyTransform(s) * wrapFrame(w);
+            const Transform& X_GWB = matter.getMobilizedBody(wrapBody(w)).getBodyTransform(s);
+            const Transform X_GW = X_GWB * wrapFrame(w);
             const Vec3 a_W = ~X_GW * A, b_W = ~X_GW * B;
             const WrapResult r = evalWrap(w, a_W, b_W, withGradient);
             if (!r.active) continue;
@@ -118,6 +127,7 @@ void MusclePath::calcGeometry(const SimbodyMatterSubsystem& matter, const State&
             sg.length = r.length;
             sg.gradA_G = X_GW.R() * r.gradP;
             sg.gradB_G = X_GW.R() * r.gradB;
+            sg.wrapOrigin_G = X_GWB.p();
             break;
         }
         if (sg.wrap < 0) {
@@ -155,21 +165,18 @@ double MusclePath::calcLengtheningSpeed(const SimbodyMatterSubsystem& matter, co
 
 void MusclePath::applyTension(const SimbodyMatterSubsystem& matter, const State& s, const PathGeometry& g,
                               double T, Vector_<SpatialVec>& bodyForces) const {
+    // Everything needed is in g (filled by calcGeometry from this state).
     const int np = int(points_.size());
     for (int i = 0; i < np - 1; ++i) {
         const PathSegmentGeometry& sg = g.segment[i];
         const Vec3 FA = -T * sg.gradA_G, FB = -T * sg.gradB_G;
         const Vec3& A = g.point_G[i];
         const Vec3& B = g.point_G[i + 1];
-        const MobilizedBody& ma = matter.getMobilizedBody(points_[i].body);
-        const MobilizedBody& mb = matter.getMobilizedBody(points_[i + 1].body);
-        bodyForces[ma.getMobilizedBodyIndex()] += SpatialVec((A - ma.getBodyOriginLocation(s)) % FA, FA);
-        bodyForces[mb.getMobilizedBodyIndex()] += SpatialVec((B - mb.getBodyOriginLocation(s)) % FB, FB);
+        bodyForces[points_[i].body] += SpatialVec((A - g.origin_G[i]) % FA, FA);
+        bodyForces[points_[i + 1].body] += SpatialVec((B - g.origin_G[i + 1]) % FB, FB);
         if (sg.wrap >= 0) {  // the wrap body takes the balancing wrench
-            const MobilizedBody& mw = matter.getMobilizedBody(wrapBody(sg.wrap));
-            const Vec3& O = mw.getBodyOriginLocation(s);
-            bodyForces[mw.getMobilizedBodyIndex()] -=
-                SpatialVec((A - O) % FA + (B - O) % FB, FA + FB);
+            const Vec3& O = sg.wrapOrigin_G;
+            bodyForces[wrapBody(sg.wrap)] -= SpatialVec((A - O) % FA + (B - O) % FB, FA + FB);
         }
     }
 }

@@ -31,13 +31,13 @@ public:
     void setA(State& s, double v) const { s.updZ(sub_)[zIx_] = v; }
     void setLm(State& s, double v) const { s.updZ(sub_)[zIx_ + 1] = v; }
     double u(const State& s) const {
-        return Value<double>::downcast(s.getDiscreteVariable(sub_, uIx_)).get();
+        return static_cast<const Value<double>&>(s.getDiscreteVariable(sub_, uIx_)).get();
     }
     void setU(State& s, double v) const {
-        Value<double>::updDowncast(s.updDiscreteVariable(sub_, uIx_)).upd() = v;
+        static_cast<Value<double>&>(s.updDiscreteVariable(sub_, uIx_)).upd() = v;
     }
     const PathGeometry& geom(const State& s) const {
-        return Value<PathGeometry>::downcast(s.getCacheEntry(sub_, geomIx_)).get();
+        return static_cast<const Value<PathGeometry>&>(s.getCacheEntry(sub_, geomIx_)).get();
     }
 
     // ---- physics (no allocation) ---------------------------------------------
@@ -80,21 +80,23 @@ public:
         uIx_ = s.allocateDiscreteVariable(sub_, Stage::Acceleration, new Value<double>(p_.defaultExcitation));
         PathGeometry g;
         g.point_G.resize(path_.getPoints().size());
+        g.origin_G.resize(path_.getPoints().size());
         g.segment.resize(path_.getPoints().size() - 1);
         geomIx_ = s.allocateCacheEntry(sub_, Stage::Position, new Value<PathGeometry>(g));
         fiberIx_ = s.allocateCacheEntry(sub_, Stage::Dynamics, new Value<ThelenFiberState>());
     }
     void realizePosition(const State& s) const override {
-        PathGeometry& g = Value<PathGeometry>::updDowncast(s.updCacheEntry(sub_, geomIx_)).upd();
+        PathGeometry& g = static_cast<Value<PathGeometry>&>(s.updCacheEntry(sub_, geomIx_)).upd();
         path_.calcGeometry(*matter_, s, g, true);
     }
     void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
-        ThelenFiberState& f = Value<ThelenFiberState>::updDowncast(s.updCacheEntry(sub_, fiberIx_)).upd();
-        fiberState(s, f);
-        if (f.tendonForce != 0) path_.applyTension(*matter_, s, geom(s), f.tendonForce, bodyForces);
+        ThelenFiberState& f = static_cast<Value<ThelenFiberState>&>(s.updCacheEntry(sub_, fiberIx_)).upd();
+        const PathGeometry& g = geom(s);
+        fiberAt(g.length, lm(s), a(s), f);
+        if (f.tendonForce != 0) path_.applyTension(*matter_, s, g, f.tendonForce, bodyForces);
     }
     void realizeAcceleration(const State& s) const override {
-        const ThelenFiberState& f = Value<ThelenFiberState>::downcast(s.getCacheEntry(sub_, fiberIx_)).get();
+        const ThelenFiberState& f = static_cast<const Value<ThelenFiberState>&>(s.getCacheEntry(sub_, fiberIx_)).get();
         Vector& zd = s.updZDot(sub_);
         zd[zIx_] = thelen::activationDerivative(u(s), a(s), p_.activationTimeConstant_s,
                                                 p_.deactivationTimeConstant_s, p_.minimumActivation);

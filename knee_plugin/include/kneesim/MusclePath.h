@@ -44,9 +44,11 @@ struct PathSegmentGeometry {
     SimTK::Vec3 T1_G{0}, T2_G{0};
     double length = 0;
     SimTK::Vec3 gradA_G{0}, gradB_G{0};  ///< dL/d(start point), dL/d(end point)
+    SimTK::Vec3 wrapOrigin_G{0};         ///< origin of the wrap surface's body (if wrapped)
 };
 struct PathGeometry {
     std::vector<SimTK::Vec3> point_G;
+    std::vector<SimTK::Vec3> origin_G;  ///< per point: origin of its body (Ground)
     std::vector<PathSegmentGeometry> segment;
     double length = 0;
     bool hasGradient = false;
