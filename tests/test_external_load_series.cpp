@@ -339,3 +339,52 @@ TEST(ExternalLoadSeries, OnAKneeModelBodyMatchesABodyLoad) {
     EXPECT_GT((withSeries - unloaded).normInf(), 1.0);  // the load matters
     EXPECT_LT((withSeries - withBodyLoad).normInf(), 1e-9 * (withSeries - unloaded).normInf());
 }
+
+// The whole lower-limb model's hot path: every force element (44 Thelen muscles
+// with cylinder and ellipsoid wrapping, 19 ligaments with sphere wrapping, the
+// femur-cartilage contact, ...) adds no heap allocation to a realization
+// Position -> Acceleration (its Position/Velocity caches recomputed as at every
+// integrator stage, then calcForce). Simbody itself allocates a few temporaries
+// per realization (function-based mobilizers, the tree forward dynamics): the
+// count with every force element disabled is the baseline the full count must
+// equal. And each element's calcForce alone allocates nothing.
+TEST(ExternalLoadSeries, LowerLimbForceElementsDoNotAllocate) {
+    KneeModel model(loadModelSpec(std::string(KNEESIM_MODEL_DIR) + "/lower_limb/lower_limb.toml"));
+    ASSERT_GT(model.getNumMuscles(), 40);
+    ASSERT_TRUE(model.ligaments() && model.contact());
+    for (const char* b : {"pelvis", "femur", "calcaneus", "toes"}) model.holdMobilizer(b);
+    const SimTK::GeneralForceSubsystem& forces = model.forces();
+    ASSERT_GE(forces.getNumForces(), model.getNumMuscles() + 2);  // + ligament set, contact
+    auto countRealizations = [&](SimTK::State& s) {
+        long counted = 0;
+        for (int i = 0; i < 20; ++i) {
+            s.updQ()[0] += 1e-4;  // a new configuration: everything from Position up is recomputed
+            gAllocations = 0;
+            gCountAllocations = true;
+            model.system().realize(s, SimTK::Stage::Acceleration);
+            gCountAllocations = false;
+            counted += gAllocations.load();
+        }
+        return counted;
+    };
+    SimTK::State s = model.initialState();
+    s.updU() = 0.1;  // moving: velocity-dependent terms (ligament damping, fiber velocities) are live
+    SimTK::State bare = s;
+    for (SimTK::ForceIndex f(0); f < forces.getNumForces(); ++f) forces.getForce(f).disable(bare);
+    model.system().realize(s, SimTK::Stage::Acceleration);  // caches sized
+    model.system().realize(bare, SimTK::Stage::Acceleration);
+    const long withForces = countRealizations(s), simbodyOnly = countRealizations(bare);
+    EXPECT_EQ(withForces, simbodyOnly) << "allocations per 20 realizations with the force elements, and without";
+    EXPECT_TRUE(std::isfinite(s.getUDot().normRMS()));
+    EXPECT_NE((s.getUDot() - bare.getUDot()).normRMS(), 0.0);  // the forces did act
+
+    SimTK::Vector_<SimTK::SpatialVec> bodyForces(model.matter().getNumBodies());
+    SimTK::Vector_<Vec3> particleForces(model.matter().getNumParticles());
+    SimTK::Vector mobilityForces(s.getNU());
+    gAllocations = 0;
+    gCountAllocations = true;
+    for (SimTK::ForceIndex f(0); f < forces.getNumForces(); ++f)
+        forces.getForce(f).calcForceContribution(s, bodyForces, particleForces, mobilityForces);
+    gCountAllocations = false;
+    EXPECT_EQ(gAllocations.load(), 0);
+}
