@@ -199,6 +199,36 @@ TEST(MusclePath, EllipsoidNeverInsideAndContinuous) {
     EXPECT_GE(transitions, 1);
 }
 
+TEST(MusclePath, EllipsoidGradientMatchesCentralDifferences) {
+    // The gradient is automatic differentiation of the length formulas: check it
+    // against central differences of the length on a non-spherical ellipsoid.
+    const Vec3 r(0.03, 0.025, 0.15);
+    auto level = [&](const Vec3& x) {
+        return std::pow(x[0] / r[0], 2) + std::pow(x[1] / r[1], 2) + std::pow(x[2] / r[2], 2);
+    };
+    Random::Uniform rnd(-1, 1);
+    rnd.setSeed(11);
+    int nActive = 0;
+    const double h = 1e-6;
+    for (int k = 0; k < 300; ++k) {
+        const Vec3 p(0.1 * rnd.getValue(), 0.1 * rnd.getValue(), 0.3 * rnd.getValue());
+        const Vec3 b(0.1 * rnd.getValue(), 0.1 * rnd.getValue(), 0.3 * rnd.getValue());
+        if (level(p) <= 1.05 || level(b) <= 1.05) continue;
+        const WrapResult w = wrapEllipsoid(p, b, r);
+        if (!w.active || w.arcLength < 1e-3) continue;  // away from engagement (one-sided there)
+        ++nActive;
+        for (int i = 0; i < 3; ++i) {
+            Vec3 pp = p, pm = p, bp = b, bm = b;
+            pp[i] += h; pm[i] -= h; bp[i] += h; bm[i] -= h;
+            const double dP = (wrapEllipsoid(pp, b, r, false).length - wrapEllipsoid(pm, b, r, false).length) / (2 * h);
+            const double dB = (wrapEllipsoid(p, bp, r, false).length - wrapEllipsoid(p, bm, r, false).length) / (2 * h);
+            EXPECT_NEAR(w.gradP[i], dP, 1e-7 * (1 + std::abs(dP))) << k << " " << i;
+            EXPECT_NEAR(w.gradB[i], dB, 1e-7 * (1 + std::abs(dB))) << k << " " << i;
+        }
+    }
+    EXPECT_GT(nActive, 20);
+}
+
 namespace {
 // A path P0 (ground) -> P1 (body2) -> P2 (ground) with a cylinder (axis along
 // body1's y) on body1 over the first segment and an ellipsoid on body1 over the

@@ -94,6 +94,93 @@ WrapResult evalEllipsoid(const Vec3& p, const Vec3& b, const Vec3& r) {
     res.length = (p - res.T1).norm() + res.arcLength + (b - res.T2).norm();
     return res;
 }
+// ---- the same length function in forward-mode automatic differentiation ----
+// A value with its partial derivatives with respect to (p, b) (6 inputs).
+struct D {
+    double v = 0;
+    std::array<double, 6> g{};
+    D() = default;
+    D(double x) : v(x) {}
+};
+inline D operator+(const D& a, const D& b) { D r(a.v + b.v); for (int i = 0; i < 6; ++i) r.g[i] = a.g[i] + b.g[i]; return r; }
+inline D operator-(const D& a, const D& b) { D r(a.v - b.v); for (int i = 0; i < 6; ++i) r.g[i] = a.g[i] - b.g[i]; return r; }
+inline D operator-(const D& a) { D r(-a.v); for (int i = 0; i < 6; ++i) r.g[i] = -a.g[i]; return r; }
+inline D operator*(const D& a, const D& b) { D r(a.v * b.v); for (int i = 0; i < 6; ++i) r.g[i] = a.g[i] * b.v + a.v * b.g[i]; return r; }
+inline D operator*(double k, const D& a) { D r(k * a.v); for (int i = 0; i < 6; ++i) r.g[i] = k * a.g[i]; return r; }
+inline D operator/(const D& a, const D& b) {
+    const double q = a.v / b.v;
+    D r(q);
+    for (int i = 0; i < 6; ++i) r.g[i] = (a.g[i] - q * b.g[i]) / b.v;
+    return r;
+}
+// f(a) with f' = df at a.v
+inline D chain(const D& a, double f, double df) { D r(f); for (int i = 0; i < 6; ++i) r.g[i] = df * a.g[i]; return r; }
+inline D sqrtD(const D& a) { const double s = std::sqrt(a.v); return chain(a, s, s > 0 ? 0.5 / s : 0.0); }
+inline D sinD(const D& a) { return chain(a, std::sin(a.v), std::cos(a.v)); }
+inline D cosD(const D& a) { return chain(a, std::cos(a.v), -std::sin(a.v)); }
+inline D acosD(const D& a) { return chain(a, std::acos(a.v), -1 / std::sqrt(1 - a.v * a.v)); }
+inline D atan2D(const D& y, const D& x) {
+    const double r2 = x.v * x.v + y.v * y.v;
+    D r(std::atan2(y.v, x.v));
+    for (int i = 0; i < 6; ++i) r.g[i] = (x.v * y.g[i] - y.v * x.g[i]) / r2;
+    return r;
+}
+struct V3 {
+    D x[3];
+};
+inline V3 operator+(const V3& a, const V3& b) { return {{a.x[0] + b.x[0], a.x[1] + b.x[1], a.x[2] + b.x[2]}}; }
+inline V3 operator-(const V3& a, const V3& b) { return {{a.x[0] - b.x[0], a.x[1] - b.x[1], a.x[2] - b.x[2]}}; }
+inline V3 operator*(const D& k, const V3& a) { return {{k * a.x[0], k * a.x[1], k * a.x[2]}}; }
+inline V3 scale(const Vec3& r, const V3& a) { return {{r[0] * a.x[0], r[1] * a.x[1], r[2] * a.x[2]}}; }
+inline D dot(const V3& a, const V3& b) { return a.x[0] * b.x[0] + a.x[1] * b.x[1] + a.x[2] * b.x[2]; }
+inline D normD(const V3& a) { return sqrtD(dot(a, a)); }
+
+// Length and its gradient (dL/dp in g[0..2], dL/db in g[3..5]); the branch
+// structure is evalEllipsoid's, decided on values, and the result is only used
+// where evalEllipsoid found the wrap active.
+D lengthWithGradient(const Vec3& p, const Vec3& b, const Vec3& r) {
+    V3 P, B;
+    for (int i = 0; i < 3; ++i) {
+        P.x[i] = D(p[i]);
+        P.x[i].g[i] = 1;
+        B.x[i] = D(b[i]);
+        B.x[i].g[3 + i] = 1;
+    }
+    const Vec3 inv(1 / r[0], 1 / r[1], 1 / r[2]);
+    const V3 pu = scale(inv, P), bu = scale(inv, B);
+    const D dp = normD(pu), db = normD(bu);
+    const V3 e1 = (D(1) / dp) * pu;
+    V3 w = bu - dot(bu, e1) * e1;
+    D wn = normD(w);
+    if (wn.v < 1e-12 * db.v) {
+        const Vec3 t = (std::abs(e1.x[0].v) < 0.9) ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+        const V3 T{{D(t[0]), D(t[1]), D(t[2])}};
+        w = T - dot(T, e1) * e1;
+        wn = normD(w);
+    }
+    const V3 e2 = (D(1) / wn) * w;
+    const D beta = atan2D(dot(bu, e2), dot(bu, e1));
+    const D aP = acosD(D(1) / dp), aB = acosD(D(1) / db);
+    const D th1 = aP, th2 = beta - aB;
+    const V3 T1 = scale(r, cosD(th1) * e1 + sinD(th1) * e2);
+    const V3 T2 = scale(r, cosD(th2) * e1 + sinD(th2) * e2);
+    // The arc, as arcLength().
+    const GaussLegendre& g = gl();
+    const D half = 0.5 * (th2 - th1), mid = 0.5 * (th1 + th2);
+    const D cm = cosD(mid), sm = sinD(mid);
+    const V3 R1 = scale(r, cm * e1 + sm * e2), R2 = scale(r, cm * e2 - sm * e1);
+    const D a = dot(R2, R2), c = dot(R1, R1), b2 = 2 * dot(R1, R2);
+    D arc(0);
+    for (int k = kGL / 2; k < kGL; ++k) {
+        const D phi = g.x[k] * half;
+        const D cp = cosD(phi), sp = sinD(phi);
+        const D base = cp * cp * a + sp * sp * c, cross = cp * sp * b2;
+        arc = arc + g.w[k] * (sqrtD(base - cross) + sqrtD(base + cross));
+    }
+    arc = arc * half;
+    return normD(P - T1) + arc + normD(B - T2);
+}
+
 }  // namespace
 
 WrapResult wrapEllipsoid(const Vec3& p, const Vec3& b, const Vec3& radii, bool withGradient) {
@@ -106,16 +193,12 @@ WrapResult wrapEllipsoid(const Vec3& p, const Vec3& b, const Vec3& radii, bool w
         }
         return res;
     }
-    // Central differences of the closed-form length in the wrap frame.
-    const double h = 1e-5 * std::min(radii[0], std::min(radii[1], radii[2]));
+    // The exact gradient of the closed-form length in the wrap frame (forward-
+    // mode automatic differentiation of the same formulas).
+    const D L = lengthWithGradient(p, b, radii);
     for (int i = 0; i < 3; ++i) {
-        Vec3 pp = p, pm = p, bp = b, bm = b;
-        pp[i] += h;
-        pm[i] -= h;
-        bp[i] += h;
-        bm[i] -= h;
-        res.gradP[i] = (evalEllipsoid(pp, b, radii).length - evalEllipsoid(pm, b, radii).length) / (2 * h);
-        res.gradB[i] = (evalEllipsoid(p, bp, radii).length - evalEllipsoid(p, bm, radii).length) / (2 * h);
+        res.gradP[i] = L.g[i];
+        res.gradB[i] = L.g[3 + i];
     }
     return res;
 }

@@ -14,9 +14,10 @@
 // engages continuously (arc -> 0 at tangency) and reproduces the sphere geodesic
 // exactly for equal radii. Wrapping is on the side of the shorter mapped arc;
 // if P or B is inside the ellipsoid the wrap is skipped.
-// The gradient of the length with respect to P and B is obtained by central
-// differences of this closed-form function in the wrap frame (not in time), so
-// that speed and applied forces are consistent with the length to ~1e-9.
+// The gradient of the length with respect to P and B is the exact derivative of
+// this closed-form function in the wrap frame (forward-mode automatic
+// differentiation of the same formulas, quadrature included), so speed and
+// applied forces are consistent with the length to round-off.
 #include "kneesim/WrapCylinder.h"
 
 namespace kneesim {
