@@ -8,6 +8,7 @@
 #include <cmath>
 #include <ctime>
 #include <sstream>
+#include <utility>
 
 namespace kneesim {
 
@@ -276,7 +277,10 @@ void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
     } catch (const std::exception& e) {
         throw MuscleCmcError(integ.getTime(), std::string("integration failed: ") + e.what());
     }
-    s = integ.getState();
+    // The window's end state, moved out of the integrator (destroyed next)
+    // rather than copied with all its cache entries.
+    if (integ.isStateInterpolated()) s = integ.getState();
+    else s = std::move(integ.updAdvancedState());
     stats_.realizations += integ.getNumRealizations();
     stats_.stepsTaken += integ.getNumStepsTaken();
     stats_.stepsAttempted += integ.getNumStepsAttempted();
