@@ -115,6 +115,10 @@ int main(int argc, char** argv) {
     app.add_option("--passive-path", passivePathFile, "kinematic-knee table for --capacity coupled")
         ->capture_default_str();
     app.add_option("--window", settings.window_s, "control window T (s)")->capture_default_str()->check(CLI::Range(1e-4, 0.1));
+    std::string optimizerName = "exact";
+    app.add_option("--optimizer", optimizerName,
+                   "static optimization: exact (dual Newton, Ipopt as fallback) or ipopt (Ipopt every window)")
+        ->capture_default_str()->check(CLI::IsMember({"exact", "ipopt"}));
     bool linearPath = false;
     app.add_flag("--linear-path", linearPath,
                  "excitations for a path length extrapolated linearly over the window (default: with the path "
@@ -159,6 +163,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     settings.predictPathAcceleration = !linearPath;
+    settings.ipoptOnly = optimizerName == "ipopt";
     settings.capacityMode = mode == "plain"     ? AccelerationCapacity::Mode::Plain
                             : mode == "coupled" ? AccelerationCapacity::Mode::KneeCoupled
                                                 : AccelerationCapacity::Mode::KneeConstrained;
@@ -256,6 +261,21 @@ int main(int argc, char** argv) {
         std::string cmd = "/usr/bin/python3 \"" + toolsDirectory() + "/plot_cmc.py\" \"" + outDir + "\" > /dev/null";
         if (std::system(cmd.c_str()) != 0)
             std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
+    }
+    {
+        const MuscleCmcStats& st = cmc->stats();
+        const double T = s.getTime() > 0 ? s.getTime() : 1.0;
+        const double cpu = st.desiredAccelerations_s + st.linearize_s + st.bounds_s + st.optimize_s +
+                           st.excitations_s + st.integrate_s;
+        std::printf("windows %d, CPU s per simulated s: %.3f in windows (linearize %.3f, bounds %.3f, optimize %.3f, "
+                    "excitations %.3f, integrate %.3f)\n",
+                    st.windows, cpu / T, st.linearize_s / T, st.bounds_s / T, st.optimize_s / T,
+                    st.excitations_s / T, st.integrate_s / T);
+        std::printf("integration per simulated s: %.0f realizations, %.0f steps taken, %.0f attempted, %.0f error-test "
+                    "failures; %.1f us CPU per realization; %.1f optimizer iterations per window, %d Ipopt fallbacks\n",
+                    st.realizations / T, st.stepsTaken / T, st.stepsAttempted / T, st.errorTestFailures / T,
+                    st.realizations ? 1e6 * st.integrate_s / st.realizations : 0.0,
+                    st.windows ? double(st.optimizerIterations) / st.windows : 0.0, st.ipoptFallbacks);
     }
     const std::vector<CmcTrackingSummary> sum = rec.summarize(0.0);
     if (rec.numWindows() > 0)

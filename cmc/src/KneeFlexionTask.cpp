@@ -57,6 +57,13 @@ std::vector<MuscleCmcTarget> setUpKneeFlexionTask(KneeModel& model, const KneeFl
     for (const auto& p : o.prescribed) used[p.first] = false;
     for (const char* b : {"pelvis", "femur", "calcaneus", "toes"}) {
         const SimTK::MobilizedBodyIndex body = model.body(b).getMobilizedBodyIndex();
+        bool anyPrescribed = false;
+        for (const KneeModel::Coordinate& c : model.coordinates())
+            anyPrescribed = anyPrescribed || (c.body == body && o.prescribed.count(c.name));
+        if (!anyPrescribed) {  // the whole mobilizer held: a lock, no constraint equations (cheaper)
+            model.holdMobilizer(b);
+            continue;
+        }
         for (const KneeModel::Coordinate& c : std::vector<KneeModel::Coordinate>(model.coordinates())) {
             if (c.body != body) continue;
             const auto p = o.prescribed.find(c.name);

@@ -6,8 +6,18 @@
 #include "kneesim/ThelenMuscle.h"
 
 #include <cmath>
+#include <ctime>
+#include <utility>
 
 namespace kneesim {
+
+namespace {
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+}  // namespace
 
 MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, MuscleCmcSettings settings)
     : model_(model),
@@ -19,6 +29,7 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
     if (targets_.empty()) throw std::invalid_argument("CMC: no tracked coordinates");
     if (!(settings_.window_s > 0)) throw std::invalid_argument("CMC: the window length must be positive");
     windowLength_ = settings_.window_s;
+    optimizer_.setUseIpoptOnly(settings_.ipoptOnly);
     if (model_.getNumMuscles() == 0) throw std::invalid_argument("CMC: the model has no muscles");
     for (const MuscleCmcTarget& t : targets_) {
         coords_.push_back(model_.findCoordinate(t.coordinate));  // InputError names the model file
@@ -142,6 +153,12 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     w.time = t;
     w.optimizerSuccess = false;  // until this window's optimization succeeds
     w.optimizerStatus = "not solved";
+    double clock0 = cpuSeconds(), clock1;
+    auto lap = [&](double& into) {
+        clock1 = cpuSeconds();
+        into += clock1 - clock0;
+        clock0 = clock1;
+    };
     // 1. Eq 17, in the user's sign; the mobility's acceleration is sign times it.
     time_[0] = t;
     timeAhead_[0] = t + T;
@@ -175,8 +192,10 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
             pathAcceleration_[m] = 2 * (L1 - mus.getPathLength(s) - mus.getLengtheningSpeed(s) * T) / (T * T);
         }
     }
+    lap(stats_.desiredAccelerations_s);
     // 2. Linearization.
     linearize(s);
+    lap(stats_.linearize_s);
     // 3. Static optimization over activations (and reserve controls).
     // Each muscle's force at the window's end is, to first order, linear in its
     // mean activation over the window, between what the floor excitation and
@@ -203,7 +222,11 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     }
     for (int k = 0; k < K; ++k) desiredQAcceleration_[k] = coords_[k].sign * w.desiredAcceleration[k];
     assembleProblem();
+    lap(stats_.bounds_s);
     const StaticOptimizationResult r = optimizer_.solve(problem_);
+    lap(stats_.optimize_s);
+    stats_.optimizerIterations += r.iterations;
+    stats_.ipoptFallbacks += r.usedIpopt ? 1 : 0;
     w.optimizerStatus = r.status;
     w.optimizerSuccess = r.success;
     w.optimizerIterations = r.iterations;
@@ -227,6 +250,8 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         reserves_[k].setForce(s, g);
         w.reserve[k] = coords_[k].sign * g;
     }
+    lap(stats_.excitations_s);
+    ++stats_.windows;
     return w;
 }
 
@@ -287,6 +312,7 @@ void MuscleCmc::initializeActivationsOnce(SimTK::State& s) {
 }
 
 void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
+    const double clock0 = cpuSeconds();
     SimTK::RungeKuttaMersonIntegrator integ(model_.system());
     integ.setAccuracy(settings_.integratorAccuracy);
     integ.setReturnEveryInternalStep(false);
@@ -297,7 +323,15 @@ void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
     } catch (const std::exception& e) {
         throw MuscleCmcError(integ.getTime(), std::string("integration failed: ") + e.what());
     }
-    s = integ.getState();
+    // The window's end state, moved out of the integrator (destroyed next)
+    // rather than copied with all its cache entries.
+    if (integ.isStateInterpolated()) s = integ.getState();
+    else s = std::move(integ.updAdvancedState());
+    stats_.realizations += integ.getNumRealizations();
+    stats_.stepsTaken += integ.getNumStepsTaken();
+    stats_.stepsAttempted += integ.getNumStepsAttempted();
+    stats_.errorTestFailures += integ.getNumErrorTestFailures();
+    stats_.integrate_s += cpuSeconds() - clock0;
 }
 
 void MuscleCmc::run(SimTK::State& s, double tEnd, const Observer& observe) {

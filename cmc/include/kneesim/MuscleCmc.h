@@ -65,6 +65,9 @@ struct MuscleCmcSettings {
     /// initializeActivations() also puts the 6-dof knee's secondary coordinates
     /// and the patella in static equilibrium under the initial muscle forces.
     bool equilibrateKneeAtStart = true;
+    /// Solve every static optimization with Ipopt (the reference) instead of
+    /// the exact dual method with Ipopt as its fallback (StaticOptimizer).
+    bool ipoptOnly = false;
     /// Each muscle's path length over the window extrapolated to second order:
     /// its length at t+T from the kinematics the window asks for (tracked
     /// coordinates with their desired accelerations, the others at their
@@ -91,6 +94,23 @@ struct MuscleCmcWindow {
 
 /// Failures raise CmcError (the time and the cause).
 using MuscleCmcError = CmcError;
+
+/// Where a run's time goes (process CPU seconds, summed over windows) and how
+/// much the forward integration works; reset by resetStats().
+struct MuscleCmcStats {
+    int windows = 0;
+    double desiredAccelerations_s = 0;  ///< step 1
+    double linearize_s = 0;             ///< step 2: capacities, udot0, reserve capacities
+    double bounds_s = 0;                ///< step 3 set-up: reachable forces per muscle
+    double optimize_s = 0;              ///< step 3: the static optimization
+    double excitations_s = 0;           ///< step 4: dynamics inversion
+    double integrate_s = 0;             ///< step 5: forward integration
+    long long realizations = 0;         ///< integrator realizations (derivative evaluations)
+    long long stepsTaken = 0, stepsAttempted = 0, errorTestFailures = 0;
+    long long optimizerIterations = 0;
+    int ipoptFallbacks = 0;             ///< windows whose optimization needed Ipopt
+};
+
 
 class MuscleCmc {
 public:
@@ -124,6 +144,9 @@ public:
     /// reserves in `s` (public for tests and benchmarks).
     const MuscleCmcWindow& solveWindow(SimTK::State& s);
 
+    const MuscleCmcStats& stats() const { return stats_; }
+    void resetStats() { stats_ = MuscleCmcStats(); }
+
 private:
     void linearize(const SimTK::State& s);
     void initializeActivationsOnce(SimTK::State& s);
@@ -141,6 +164,7 @@ private:
     StaticOptimizationProblem problem_;
     MuscleCmcWindow window_;
     double windowLength_ = 0;  // this window's T (the last may be shorter)
+    MuscleCmcStats stats_;
     std::vector<double> volumeWeight_, activeForce_N_, passiveForce_N_;
     // Workspaces (sized once).
     std::vector<SimTK::UIndex> trackedU_;
