@@ -21,15 +21,17 @@ using namespace SimTK;
 using namespace kneesim;
 
 namespace {
-ThelenMuscleParams vastusLateralis() {  // seed Table 5 with the Appendix B constants
+// Table 25 / Table 5 values (N, m, m, deg) with the Appendix B constants.
+ThelenMuscleParams thelenParams(const char* name, double fmax_N, double lopt_m, double lts_m, double penn_deg) {
     ThelenMuscleParams p;
-    p.name = "vas_lat";
-    p.maxIsometricForce_N = 1871;
-    p.optimalFiberLength_m = 0.084;
-    p.tendonSlackLength_m = 0.157;
-    p.pennationAtOptimal_rad = 5 * Pi / 180;
+    p.name = name;
+    p.maxIsometricForce_N = fmax_N;
+    p.optimalFiberLength_m = lopt_m;
+    p.tendonSlackLength_m = lts_m;
+    p.pennationAtOptimal_rad = penn_deg * Pi / 180;
     return p;
 }
+ThelenMuscleParams vastusLateralis() { return thelenParams("vas_lat", 1871, 0.084, 0.157, 5); }  // seed Table 5 with the Appendix B constants
 
 // One muscle from a ground point to a heavy body on a slider along the path:
 // the body keeps its speed whatever the muscle pulls (1e9 kg), so the path
@@ -69,33 +71,9 @@ struct SliderRig {
     }
 };
 
-ThelenMuscleParams soleus() {  // lower_limb.toml: short fibers, long stiff tendon, large force
-    ThelenMuscleParams p;
-    p.name = "soleus";
-    p.maxIsometricForce_N = 7171.8;
-    p.optimalFiberLength_m = 0.044;
-    p.tendonSlackLength_m = 0.282;
-    p.pennationAtOptimal_rad = 28.3 * Pi / 180;
-    return p;
-}
-ThelenMuscleParams tibialisAnterior() {
-    ThelenMuscleParams p;
-    p.name = "tib_ant";
-    p.maxIsometricForce_N = 1347.4;
-    p.optimalFiberLength_m = 0.068;
-    p.tendonSlackLength_m = 0.241;
-    p.pennationAtOptimal_rad = 9.6 * Pi / 180;
-    return p;
-}
-ThelenMuscleParams gluteusMaximusSuperior() {  // long fibers, short tendon: the stiffest fiber ODE
-    ThelenMuscleParams p;
-    p.name = "glut_max_sup";
-    p.maxIsometricForce_N = 1092.2;
-    p.optimalFiberLength_m = 0.147;
-    p.tendonSlackLength_m = 0.050;
-    p.pennationAtOptimal_rad = 21.9 * Pi / 180;
-    return p;
-}
+ThelenMuscleParams soleus() { return thelenParams("soleus", 7171.8, 0.044, 0.282, 28.3); }  // lower_limb.toml: short fibers, long stiff tendon, large force
+ThelenMuscleParams tibialisAnterior() { return thelenParams("tib_ant", 1347.4, 0.068, 0.241, 9.6); }
+ThelenMuscleParams gluteusMaximusSuperior() { return thelenParams("glut_max_sup", 1092.2, 0.147, 0.050, 21.9); }  // long fibers, short tendon: the stiffest fiber ODE
 
 double l0(const ThelenMuscleParams& p) {  // a path with the fibers near optimal length
     return p.tendonSlackLength_m * 1.02 + p.optimalFiberLength_m * std::cos(p.pennationAtOptimal_rad);
