@@ -180,3 +180,32 @@ TEST(MuscleCmcInputs, TargetsFromAFileSetTheStartingPosture) {
     for (double e : tr.column("knee_flexion_error")) worst = std::max(worst, std::abs(e));
     EXPECT_LT(worst, 1.0);  // deg
 }
+
+TEST(MuscleCmcInputs, ADivergedRunStopsWithTheCoordinateAndItsError) {
+    // A target that jumps 60 deg at t = 0.05 s: no muscle can follow in one
+    // window, the error passes the 0.5 rad limit and the run stops, by name.
+    struct Jump : SimTK::Function {
+        double calcValue(const SimTK::Vector& x) const override {
+            return (x[0] < 0.05 ? 5.0 : 65.0) * SimTK::Pi / 180;
+        }
+        double calcDerivative(const SimTK::Array_<int>&, const SimTK::Vector&) const override { return 0; }
+        int getArgumentSize() const override { return 1; }
+        int getMaxDerivativeOrder() const override { return 3; }
+    };
+    KneeModel model(loadModelSpec(kModel));
+    KneeFlexionTaskOptions o;
+    std::vector<MuscleCmcTarget> targets = setUpKneeFlexionTask(model, o);
+    targets[0].trajectory = std::make_shared<Jump>();
+    MuscleCmc cmc(model, targets);
+    SimTK::State s = kneeFlexionTaskInitialState(model, o, &targets);
+    cmc.initializeActivations(s);
+    try {
+        cmc.run(s, 0.3);
+        FAIL() << "no error";
+    } catch (const CmcError& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("tracking diverged"), std::string::npos) << w;
+        EXPECT_NE(w.find("knee_flexion"), std::string::npos) << w;
+        EXPECT_NEAR(e.time(), 0.05, 1e-9);
+    }
+}

@@ -173,6 +173,13 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         w.value[k] = q;
         w.error[k] = q - qexp;
         w.desiredAcceleration[k] = qddexpT + targets_[k].kv * (qdexp - qd) + targets_[k].kp * (qexp - q);
+        const double limit = coords_[k].rotational ? settings_.maxTrackingError_rad : settings_.maxTrackingError_m;
+        if (std::abs(w.error[k]) > limit)
+            throw MuscleCmcError(t, "tracking diverged: '" + targets_[k].coordinate + "' is " +
+                                        std::to_string(coords_[k].rotational ? w.error[k] * 180 / SimTK::Pi : w.error[k]) +
+                                        (coords_[k].rotational ? " deg" : " m") + " from its target (limit " +
+                                        std::to_string(coords_[k].rotational ? limit * 180 / SimTK::Pi : limit) +
+                                        (coords_[k].rotational ? " deg)" : " m)"));
         if (!std::isfinite(w.desiredAcceleration[k]))
             throw MuscleCmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
                                         "' is not finite (NaN in its trajectory or in the state)");

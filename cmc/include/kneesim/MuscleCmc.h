@@ -68,6 +68,9 @@ struct MuscleCmcSettings {
     /// Solve every static optimization with Ipopt (the reference) instead of
     /// the exact dual method with Ipopt as its fallback (StaticOptimizer).
     bool ipoptOnly = false;
+    /// A tracked coordinate this far from its target stops the run with a
+    /// CmcError (the simulation has diverged; its numbers would be meaningless).
+    double maxTrackingError_rad = 0.5, maxTrackingError_m = 0.05;
     /// Each muscle's path length over the window extrapolated to second order:
     /// its length at t+T from the kinematics the window asks for (tracked
     /// coordinates with their desired accelerations, the others at their
