@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
                              duration_s, w.value[0] * 180 / SimTK::Pi, w.target[0] * 180 / SimTK::Pi, wall);
             }
         });
-    } catch (const MuscleCmcError& e) {
+    } catch (const CmcError& e) {
         failure = e.what();
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

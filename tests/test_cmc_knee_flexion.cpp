@@ -52,7 +52,7 @@ TaskRun runTask(AccelerationCapacity::Mode mode, double duration_s) {
             r.minKneeFlexion_deg = std::min(r.minKneeFlexion_deg, w.value[0] * 180 / SimTK::Pi);
             r.maxKneeFlexion_deg = std::max(r.maxKneeFlexion_deg, w.value[0] * 180 / SimTK::Pi);
         });
-    } catch (const MuscleCmcError& e) {
+    } catch (const CmcError& e) {
         r.failure = e.what();
     }
     r.reachedTime_s = s.getTime();

@@ -1,5 +1,7 @@
 #include "kneesim/ComputedMuscleControl.h"
 
+#include "kneesim/WindowIntegration.h"
+
 #include <cmath>
 
 namespace kneesim {
@@ -90,17 +92,7 @@ void ComputedMuscleControl::run(SimTK::State& s, double tEnd) {
         solveWindow(s);
         // 4. Forward over the window with the controls held.
         const double t1 = std::min(tEnd, s.getTime() + T);
-        SimTK::RungeKuttaMersonIntegrator integ(system_);
-        integ.setAccuracy(settings_.integratorAccuracy);
-        integ.setReturnEveryInternalStep(false);
-        SimTK::TimeStepper ts(system_, integ);
-        ts.initialize(s);
-        try {
-            while (integ.getTime() < t1 - 1e-12) ts.stepTo(t1);
-        } catch (const std::exception& e) {
-            throw CmcError(integ.getTime(), std::string("integration failed: ") + e.what());
-        }
-        s = integ.getState();
+        integrateOverWindow(system_, s, t1, settings_.integratorAccuracy);
     }
 }
 

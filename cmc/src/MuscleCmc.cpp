@@ -4,6 +4,7 @@
 #include "kneesim/MusclePath.h"
 #include "kneesim/StaticEquilibrium.h"
 #include "kneesim/ThelenMuscle.h"
+#include "kneesim/WindowIntegration.h"
 
 #include <cmath>
 #include <ctime>
@@ -83,6 +84,7 @@ MuscleCmc::MuscleCmc(KneeModel& model, std::vector<MuscleCmcTarget> targets, Mus
     udot0_.assign(K, 0.0);
     desiredQAcceleration_.assign(K, 0.0);
     pathAcceleration_.assign(M, 0.0);
+    starts_.assign(M, MuscleWindowStart{});
     R_.resize(K, K);
 }
 
@@ -175,13 +177,13 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
         w.desiredAcceleration[k] = qddexpT + targets_[k].kv * (qdexp - qd) + targets_[k].kp * (qexp - q);
         const double limit = coords_[k].rotational ? settings_.maxTrackingError_rad : settings_.maxTrackingError_m;
         if (std::abs(w.error[k]) > limit)
-            throw MuscleCmcError(t, "tracking diverged: '" + targets_[k].coordinate + "' is " +
+            throw CmcError(t, "tracking diverged: '" + targets_[k].coordinate + "' is " +
                                         std::to_string(coords_[k].rotational ? w.error[k] * 180 / SimTK::Pi : w.error[k]) +
                                         (coords_[k].rotational ? " deg" : " m") + " from its target (limit " +
                                         std::to_string(coords_[k].rotational ? limit * 180 / SimTK::Pi : limit) +
                                         (coords_[k].rotational ? " deg)" : " m)"));
         if (!std::isfinite(w.desiredAcceleration[k]))
-            throw MuscleCmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
+            throw CmcError(t, "the desired acceleration of '" + targets_[k].coordinate +
                                         "' is not finite (NaN in its trajectory or in the state)");
     }
     // Path accelerations: each path's length at t+T with the tracked
@@ -212,18 +214,18 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     for (int m = 0; m < M; ++m) {
         const ThelenMuscle& mus = model_.muscle(m);
         const ThelenMuscleParams& p = mus.getParams();
-        const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
-                                      mus.getLengtheningSpeed(s), pathAcceleration_[m]};
+        MuscleWindowStart& start = starts_[m];  // kept for step 4
+        start = {mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s), mus.getLengtheningSpeed(s),
+                 pathAcceleration_[m]};
         const double aLo = meanActivationForExcitation(start.activation, p.minimumActivation, T, p);
         const double aHi = meanActivationForExcitation(start.activation, 1.0, T, p);
-        const double fLo = tendonForceForMeanActivation(aLo, start, T, p);
-        const double fHi = tendonForceForMeanActivation(aHi, start, T, p);
-        activeForce_N_[m] = (fHi - fLo) / (aHi - aLo);  // N per unit activation
+        const ReachableForces reach = reachableTendonForces(start, T, p);  // at floor and full excitation
+        activeForce_N_[m] = (reach.max_N - reach.min_N) / (aHi - aLo);     // N per unit activation
+        passiveForce_N_[m] = reach.min_N - aLo * activeForce_N_[m];        // F = passive + a * active
         if (!std::isfinite(activeForce_N_[m]) || !std::isfinite(passiveForce_N_[m]))
-            throw MuscleCmcError(t, "muscle '" + p.name + "': its reachable force range is not finite (fiber length " +
-                                        std::to_string(start.fiberLength_m) + " m, path length " +
-                                        std::to_string(start.pathLength_m) + " m)");
-        passiveForce_N_[m] = fLo - aLo * activeForce_N_[m];  // F = passive + a * active
+            throw CmcError(t, "muscle '" + p.name + "': its reachable force range is not finite (fiber length " +
+                                  std::to_string(start.fiberLength_m) + " m, path length " +
+                                  std::to_string(start.pathLength_m) + " m)");
         problem_.lower[m] = aLo;
         problem_.upper[m] = aHi;
     }
@@ -238,16 +240,14 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     w.optimizerSuccess = r.success;
     w.optimizerIterations = r.iterations;
     w.constraintViolation = r.constraintViolation;
-    if (!r.success) throw MuscleCmcError(t, "static optimization: " + r.status + reserveHint());
+    if (!r.success) throw CmcError(t, "static optimization: " + r.status + reserveHint());
     // 4. Excitations that deliver the optimal forces at t + T.
     w.saturatedMuscles = 0;
     for (int m = 0; m < M; ++m) {
         const ThelenMuscle& mus = model_.muscle(m);
         w.optimalActivation[m] = r.x[m];
         w.desiredForce_N[m] = r.x[m] * activeForce_N_[m] + passiveForce_N_[m];
-        const MuscleWindowStart start{mus.getActivation(s), mus.getFiberLength(s), mus.getPathLength(s),
-                                      mus.getLengtheningSpeed(s), pathAcceleration_[m]};
-        const ExcitationSolution e = excitationForTendonForce(w.desiredForce_N[m], start, T, mus.getParams());
+        const ExcitationSolution e = excitationForTendonForce(w.desiredForce_N[m], starts_[m], T, mus.getParams());
         w.excitation[m] = e.excitation;
         w.saturatedMuscles += e.saturated ? 1 : 0;
         mus.setExcitation(s, e.excitation);
@@ -292,7 +292,7 @@ void MuscleCmc::initializeActivationsOnce(SimTK::State& s) {
         }
         assembleProblem();
         const StaticOptimizationResult r = optimizer_.solve(problem_);
-        if (!r.success) throw MuscleCmcError(s.getTime(), "initial static optimization: " + r.status + reserveHint());
+        if (!r.success) throw CmcError(s.getTime(), "initial static optimization: " + r.status + reserveHint());
         for (int m = 0; m < M; ++m) {
             model_.muscle(m).setActivation(s, r.x[m]);
             model_.muscle(m).setExcitation(s, r.x[m]);
@@ -312,7 +312,7 @@ void MuscleCmc::initializeActivationsOnce(SimTK::State& s) {
             const EquilibriumResult er = solveStaticEquilibrium(model_.system(), s, model_.secondaryKneeQs(s), eo);
             s.updU() = u;  // the solver zeroes speeds; keep the caller's
             if (!er.converged)
-                throw MuscleCmcError(s.getTime(), "the knee finds no static equilibrium at the start (residual " +
+                throw CmcError(s.getTime(), "the knee finds no static equilibrium at the start (residual " +
                                                       std::to_string(er.residual) + ")");
         }
     }
@@ -320,24 +320,11 @@ void MuscleCmc::initializeActivationsOnce(SimTK::State& s) {
 
 void MuscleCmc::integrateWindow(SimTK::State& s, double t1) {
     const double clock0 = cpuSeconds();
-    SimTK::RungeKuttaMersonIntegrator integ(model_.system());
-    integ.setAccuracy(settings_.integratorAccuracy);
-    integ.setReturnEveryInternalStep(false);
-    SimTK::TimeStepper ts(model_.system(), integ);
-    ts.initialize(s);
-    try {
-        while (integ.getTime() < t1 - 1e-12) ts.stepTo(t1);
-    } catch (const std::exception& e) {
-        throw MuscleCmcError(integ.getTime(), std::string("integration failed: ") + e.what());
-    }
-    // The window's end state, moved out of the integrator (destroyed next)
-    // rather than copied with all its cache entries.
-    if (integ.isStateInterpolated()) s = integ.getState();
-    else s = std::move(integ.updAdvancedState());
-    stats_.realizations += integ.getNumRealizations();
-    stats_.stepsTaken += integ.getNumStepsTaken();
-    stats_.stepsAttempted += integ.getNumStepsAttempted();
-    stats_.errorTestFailures += integ.getNumErrorTestFailures();
+    const WindowIntegrationCounts n = integrateOverWindow(model_.system(), s, t1, settings_.integratorAccuracy);
+    stats_.realizations += n.realizations;
+    stats_.stepsTaken += n.stepsTaken;
+    stats_.stepsAttempted += n.stepsAttempted;
+    stats_.errorTestFailures += n.errorTestFailures;
     stats_.integrate_s += cpuSeconds() - clock0;
 }
 

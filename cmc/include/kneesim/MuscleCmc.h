@@ -29,6 +29,7 @@
 #include "kneesim/AccelerationCapacity.h"
 #include "kneesim/CmcError.h"
 #include "kneesim/KinematicKnee.h"
+#include "kneesim/MuscleDynamicsInversion.h"
 #include "kneesim/KneeModel.h"
 #include "kneesim/StaticOptimizer.h"
 
@@ -94,9 +95,6 @@ struct MuscleCmcWindow {
     double constraintViolation = 0;  ///< max |A x - b| of the static optimization (1/s^2)
     int saturatedMuscles = 0;        ///< muscles whose force is out of reach in one window
 };
-
-/// Failures raise CmcError (the time and the cause).
-using MuscleCmcError = CmcError;
 
 /// Where a run's time goes (process CPU seconds, summed over windows) and how
 /// much the forward integration works; reset by resetStats().
@@ -177,6 +175,7 @@ private:
     std::vector<double> desiredQAcceleration_;  // Eq 17 in the mobilities' sign
     SimTK::State work_, pathState_;
     std::vector<double> pathAcceleration_;  // per muscle, m/s^2
+    std::vector<MuscleWindowStart> starts_;  // per muscle, this window's start (steps 3 and 4)
     SimTK::Vector mobility_, udot_, udotVel_;
     SimTK::Vector time_{1, 0.0}, timeAhead_{1, 0.0};  // Function arguments t and t + T
     SimTK::Vector_<SimTK::SpatialVec> bodyForces_, A_GB_;
