@@ -8,7 +8,5 @@ foreach(src ${SCENARIO_SOURCES})
   target_link_libraries(${name} PRIVATE CLI11::CLI11)
   target_compile_definitions(${name} PRIVATE
     KNEESIM_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-  target_compile_definitions(${name} PRIVATE
-    KNEESIM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

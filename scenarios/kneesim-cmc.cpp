@@ -13,6 +13,7 @@
 #include "kneesim/KinematicKnee.h"
 #include "kneesim/KneeFlexionTask.h"
 #include "kneesim/ModelFile.h"
+#include "kneesim/PlotScripts.h"
 #include "kneesim/MuscleCmc.h"
 #include "kneesim/StoTable.h"
 #include "kneesim/TrackedTrajectory.h"
@@ -28,12 +29,6 @@
 using namespace kneesim;
 
 namespace {
-std::string toolsDirectory() {
-    namespace fs = std::filesystem;
-    if (const char* e = std::getenv("KNEESIM_TOOLS_DIR")) return e;
-    if (fs::exists(KNEESIM_TOOLS_DIR)) return KNEESIM_TOOLS_DIR;
-    return (fs::path(defaultModelDirectory()).parent_path() / "tools").string();
-}
 
 // A JSON string literal's contents: quotes, backslashes and control
 // characters escaped (Simbody's messages span lines).
@@ -258,9 +253,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     if (!noPlots) {
-        std::string cmd = "/usr/bin/python3 \"" + toolsDirectory() + "/plot_cmc.py\" \"" + outDir + "\" > /dev/null";
-        if (std::system(cmd.c_str()) != 0)
-            std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
+        runPlotScript("plot_cmc.py", outDir, /*quiet=*/true);
     }
     {
         const MuscleCmcStats& st = cmc->stats();

@@ -7,6 +7,7 @@
 #include "kneesim/LaxityProtocol.h"
 #include "kneesim/LaxityReport.h"
 #include "kneesim/ModelFile.h"
+#include "kneesim/PlotScripts.h"
 
 #include <CLI/CLI.hpp>
 
@@ -29,12 +30,6 @@ std::vector<std::string> splitList(const std::string& s) {
     return out;
 }
 
-std::string toolsDirectory() {
-    namespace fs = std::filesystem;
-    if (const char* e = std::getenv("KNEESIM_TOOLS_DIR")) return e;
-    if (fs::exists(KNEESIM_TOOLS_DIR)) return KNEESIM_TOOLS_DIR;
-    return (fs::path(defaultModelDirectory()).parent_path() / "tools").string();
-}
 
 }  // namespace
 
@@ -126,9 +121,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "\n");
         writeLaxityReport(res, outDir);
         if (!noPlots) {
-            std::string cmd = "/usr/bin/python3 \"" + toolsDirectory() + "/plot_laxity.py\" \"" + outDir + "\"";
-            if (std::system(cmd.c_str()) != 0)
-                std::fprintf(stderr, "warning: plotting failed (%s); the .sto and summary files are written\n", cmd.c_str());
+            runPlotScript("plot_laxity.py", outDir);
         }
         std::printf("laxity suite: %d of %d runs complete, wall time %.1f s; results in %s (summary.md)\n",
                     done - failed, total, res.wallSeconds, outDir.c_str());

@@ -11,8 +11,10 @@ target_include_directories(analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/analysis/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(analysis PUBLIC knee_plugin PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
+# Where the plotting scripts are in this source tree (PlotScripts.cpp).
+target_compile_definitions(analysis PRIVATE KNEESIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 install(TARGETS analysis EXPORT KneeSimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY analysis/include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(PROGRAMS plot_sto.py plot_laxity.py sto.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/tools)
+install(PROGRAMS plot_sto.py plot_laxity.py plot_cmc.py sto.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/tools)
