@@ -42,15 +42,26 @@ double excitationForActivation(double a0, double a1, double window_s, const Thel
     return std::clamp((a1 - a0 * e) / (1 - e), amin, 1.0);  // Eq 9 integrated with tau held
 }
 
-double excitationForMeanActivation(double a0, double aMean, double window_s, const ThelenMuscleParams& p) {
-    const double amin = p.minimumActivation;
-    a0 = std::clamp(a0, amin, 1.0);
-    aMean = std::clamp(aMean, amin, 1.0);
-    const double tau = thelen::activationTimeConstant(aMean > a0 ? 1.0 : 0.0, 0.5 * (a0 + aMean),
-                                                      p.activationTimeConstant_s, p.deactivationTimeConstant_s);
-    // a(t) = u + (a0 - u) exp(-t/tau): its mean over [0, T] is u + (a0 - u) beta.
+namespace {
+// Eq 9 with tau held at `tau` over the window: a(t) = u + (a0 - u) exp(-t/tau),
+// whose mean over [0, T] is u + (a0 - u) beta; solved for u, clamped.
+double excitationForMeanActivationWithTau(double a0, double aMean, double window_s, double tau,
+                                          const ThelenMuscleParams& p) {
     const double beta = tau / window_s * (1 - std::exp(-window_s / tau));
-    return std::clamp((aMean - a0 * beta) / (1 - beta), amin, 1.0);
+    return std::clamp((aMean - a0 * beta) / (1 - beta), p.minimumActivation, 1.0);
+}
+// Eq 10 on the side aMean is of a0 (activating or deactivating), at activation aTau.
+double activationTau(double a0, double aMean, double aTau, const ThelenMuscleParams& p) {
+    return thelen::activationTimeConstant(aMean > a0 ? 1.0 : 0.0, aTau, p.activationTimeConstant_s,
+                                          p.deactivationTimeConstant_s);
+}
+}  // namespace
+
+double excitationForMeanActivation(double a0, double aMean, double window_s, const ThelenMuscleParams& p) {
+    a0 = std::clamp(a0, p.minimumActivation, 1.0);
+    aMean = std::clamp(aMean, p.minimumActivation, 1.0);
+    // tau at the window's mean activation (second-order accurate in T).
+    return excitationForMeanActivationWithTau(a0, aMean, window_s, activationTau(a0, aMean, 0.5 * (a0 + aMean), p), p);
 }
 
 namespace {
@@ -483,12 +494,8 @@ namespace {
 // The exact inverse of meanActivationForExcitation (same tau: Eq 10 at the
 // start's activation, on the side aMean is of a0).
 double excitationForMeanActivationAtStartTau(double a0, double aMean, double window_s, const ThelenMuscleParams& p) {
-    const double amin = p.minimumActivation;
-    a0 = std::clamp(a0, amin, 1.0);
-    const double tau = thelen::activationTimeConstant(aMean > a0 ? 1.0 : 0.0, a0, p.activationTimeConstant_s,
-                                                      p.deactivationTimeConstant_s);
-    const double beta = tau / window_s * (1 - std::exp(-window_s / tau));
-    return std::clamp((aMean - a0 * beta) / (1 - beta), amin, 1.0);
+    a0 = std::clamp(a0, p.minimumActivation, 1.0);
+    return excitationForMeanActivationWithTau(a0, aMean, window_s, activationTau(a0, aMean, a0, p), p);
 }
 }  // namespace
 
