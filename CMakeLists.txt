@@ -40,6 +40,7 @@ include(cmake/Sanitizers.cmake)
 set(KNEESIM_INSTALL_MODELDIR "${CMAKE_INSTALL_DATADIR}/kneesim/models")
 
 add_subdirectory(knee_plugin)
+add_subdirectory(tools/signal)  # below both cmc and analysis
 add_subdirectory(viewer)
 add_subdirectory(cmc)
 add_subdirectory(tools)

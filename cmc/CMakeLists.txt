@@ -8,11 +8,12 @@ set_target_properties(cmc PROPERTIES OUTPUT_NAME kneesim_cmc EXPORT_NAME cmc
 target_include_directories(cmc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# analysis: the zero-lag Butterworth that TimeSeriesColumns filters inputs with.
-target_link_libraries(cmc PUBLIC knee_plugin PRIVATE analysis PkgConfig::IPOPT Eigen3::Eigen)
-# The installed cmc finds libkneesim_analysis beside itself: a program's
+# signal: the zero-lag Butterworth that TimeSeriesColumns filters inputs with
+# (a controller depends on signal processing, never on the analysis library).
+target_link_libraries(cmc PUBLIC knee_plugin PRIVATE signal PkgConfig::IPOPT Eigen3::Eigen)
+# The installed cmc finds libkneesim_signal beside itself: a program's
 # RUNPATH does not serve a library's own dependencies, and programs that use
-# only cmc do not load analysis themselves (--as-needed drops it).
+# only cmc do not load signal themselves (--as-needed drops it).
 set_target_properties(cmc PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS cmc EXPORT KneeSimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

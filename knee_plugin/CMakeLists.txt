@@ -9,9 +9,16 @@ set_target_properties(knee_plugin PROPERTIES OUTPUT_NAME kneesim_knee_plugin
 target_include_directories(knee_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The located TOML field reader (kneesim/detail/TomlFields.h) of the model
+# files, which the study-file readers of scenarios share: a header-only target
+# of its own, used at build time only (never installed or exported), so no
+# target reaches into another's private sources.
+add_library(knee_plugin_toml_fields INTERFACE)
+target_include_directories(knee_plugin_toml_fields INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/toml_fields)
+target_link_libraries(knee_plugin_toml_fields INTERFACE tomlplusplus::tomlplusplus SimTKcommon)
 target_link_libraries(knee_plugin
   PUBLIC SimTKsimbody SimTKmath SimTKcommon
-  PRIVATE assimp::assimp tomlplusplus::tomlplusplus Eigen3::Eigen)
+  PRIVATE assimp::assimp $<BUILD_INTERFACE:knee_plugin_toml_fields> Eigen3::Eigen)
 # Consumers including Simbody headers must not define NDEBUG either (see top level).
 target_compile_options(knee_plugin INTERFACE -UNDEBUG)
 # Built-in models: the source tree's while it exists (running from a build

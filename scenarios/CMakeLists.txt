@@ -21,10 +21,9 @@ set_target_properties(scenarios PROPERTIES INSTALL_RPATH "$ORIGIN")
 target_include_directories(scenarios PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# knee_plugin's private TOML field reader (located errors), header only.
-target_include_directories(scenarios PRIVATE ${PROJECT_SOURCE_DIR}/knee_plugin/src)
+# The located TOML field reader the model files use too (build-time only).
 target_link_libraries(scenarios PUBLIC knee_plugin cmc
-  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+  PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:knee_plugin_toml_fields>)
 if(TARGET analysis)
   target_link_libraries(scenarios PUBLIC analysis)
 endif()
@@ -47,5 +46,9 @@ foreach(src ${SCENARIO_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE scenarios_program CLI11::CLI11)
+  # Installed, a program finds the kneesim libraries in the prefix's lib folder
+  # relative to itself (bin/../lib), wherever the prefix is.
+  file(RELATIVE_PATH bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+  set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

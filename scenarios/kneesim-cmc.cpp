@@ -8,6 +8,7 @@
 // computed is in OUT.failed; 2 bad input; 130/143 interrupted after a window).
 #include "kneesim/InputError.h"
 #include "kneesim/KneeFlexionStudy.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/PlotScripts.h"
 #include "program/ProgramRun.h"
@@ -26,6 +27,7 @@ struct CommandLine {
     std::string studyFile, outDir = "results/cmc_knee_flexion", optimizer, loadFrame = "ground";
     std::vector<std::string> prescribe;
     KneeFlexionExternalLoad load;
+    program::ModelChangeOptions modelChanges;
     bool noPlots = false, linearPath = false;
 };
 
@@ -39,6 +41,7 @@ void declareOptions(CLI::App& app, KneeFlexionStudy& st, CommandLine& cl) {
     const auto positive = program::FiniteRange(1e-9, 1e9);
     app.add_option("--study", cl.studyFile, "study file (TOML)")->capture_default_str();
     app.add_option("--model", st.modelFile, "lower-limb model file (TOML)")->capture_default_str();
+    cl.modelChanges.declare(app);
     app.add_option("--out", cl.outDir, "output directory")->capture_default_str();
     app.add_option("--duration", st.duration_s, "simulated time (s)")
         ->capture_default_str()
@@ -131,6 +134,7 @@ int main(int argc, char** argv) {
     visualize.declare(app);
     return program::runMain(
         "kneesim-cmc", app, argc, argv, cl.outDir, program::OutputKind::Folder, [&](program::ProgramRun& run) {
+            st.modelChanges = cl.modelChanges.changes();
             st.settings.ipoptOnly = cl.optimizer == "ipopt";
             st.settings.predictPathAcceleration = !cl.linearPath;
             cl.load.columns.forceExpressedIn = cl.load.columns.pointExpressedIn =

@@ -13,6 +13,7 @@
 #include "kneesim/InputError.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/SweepRunner.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/PlotScripts.h"
 #include "program/ProgramRun.h"
@@ -36,6 +37,7 @@ struct CommandLine {
     std::string studyFile = defaultGaitStudyFile(), outDir = "results/gait";
     std::string ik, grf, externalLoads, mapping;
     std::vector<std::string> knees;
+    program::ModelChangeOptions modelChanges;
     double duration_s = 0, cycleFraction = 1;
     int jobs = program::defaultSweepJobs();
     bool noPlots = false, kneeCase = false;
@@ -48,6 +50,7 @@ void declareOptions(CLI::App& app, CommandLine& cl) {
     app.add_option("--jobs", cl.jobs, "knees run at once as worker processes (default: all cores)")
         ->capture_default_str()
         ->check(CLI::Range(1, 256));
+    cl.modelChanges.declare(app);  // every knee's model
     app.add_option("--ik", cl.ik, "OpenSim inverse-kinematics .mot (replaces the study's trial)");
     app.add_option("--grf", cl.grf, "ground-reaction .mot (replaces the ExternalLoads file's datafile)");
     app.add_option("--external-loads", cl.externalLoads, "OpenSim ExternalLoads .xml");
@@ -69,6 +72,7 @@ GaitStudy studyOf(const CommandLine& cl) {
     if (!cl.mapping.empty()) st.mappingFile = cl.mapping;
     st.duration_s = cl.duration_s;
     st.cycleFraction = cl.cycleFraction;
+    st.modelChanges = cl.modelChanges.changes();
     return st;
 }
 
@@ -99,7 +103,8 @@ void runKnee(program::ProgramRun& run, const GaitStudy& st, const std::string& k
     run.stopIfRequested();
 }
 
-void runWorkers(program::ProgramRun& run, const CommandLine& cl, const std::vector<std::string>& knees) {
+void runWorkers(program::ProgramRun& run, const CommandLine& cl, const GaitStudy& st,
+                const std::vector<std::string>& knees) {
     std::vector<SweepCase> cases;
     for (const std::string& k : knees) cases.push_back({k, {}, k});
     SweepOptions opt;
@@ -122,6 +127,7 @@ void runWorkers(program::ProgramRun& run, const CommandLine& cl, const std::vect
                  {std::pair{"--ik", cl.ik}, std::pair{"--grf", cl.grf}, std::pair{"--external-loads", cl.externalLoads},
                   std::pair{"--mapping", cl.mapping}})
                 if (!v.empty()) argv.insert(argv.end(), {opt, v});
+            for (const std::string& a : st.modelChanges.arguments()) argv.push_back(a);
             return argv;
         }),
         run.stopToken(), [](const SweepProgress& p) { std::fprintf(stderr, "\rgait: %-70s", p.line().c_str()); });
@@ -183,39 +189,38 @@ int main(int argc, char** argv) {
     // another (as with --jobs 1), each in its own window.
     program::VisualizeOption visualize;
     visualize.declare(app);
-    return program::runMain("kneesim-gait", app, argc, argv, cl.outDir, program::OutputKind::Folder,
-                            [&](program::ProgramRun& run) {
-                                const GaitStudy st = studyOf(cl);
-                                std::vector<std::string> knees = cl.knees;
-                                if (knees.empty())
-                                    for (const GaitKnee& k : st.knees) knees.push_back(k.name);
-                                std::set<std::string> seen;
-                                for (const std::string& k : knees) {
-                                    st.knee(k);  // InputError before any run
-                                    if (!seen.insert(k).second)
-                                        throw InputError("command line", "--knees", "'" + k + "' is listed twice");
-                                }
-                                if (cl.kneeCase) {
-                                    if (knees.size() != 1)
-                                        throw InputError("command line", "--knee-case", "needs exactly one --knees");
-                                    runKnee(run, st, knees[0], run.out().string(), /*quiet=*/true);
-                                    return;
-                                }
-                                // Bad input is found here, before any knee runs (exit 2, nothing written).
-                                const GaitCycle cycle = findStudyGaitCycle(st);
-                                for (const std::string& k : knees) {
-                                    const KneeModel model(loadModelSpec(st.knee(k).modelFile));
-                                    loadGaitTrial(st, model);
-                                }
-                                writeGaitCycleJson(st, cycle, run.file("gait_cycle.json"));
-                                const FrameObserver frame = visualize.observer("kneesim-gait");
-                                if (cl.jobs > 1 && knees.size() > 1 && !visualize.enabled())
-                                    runWorkers(run, cl, knees);
-                                else
-                                    for (const std::string& k : knees) {
-                                        runKnee(run, st, k, run.file(k), false, frame);
-                                        visualize.close();  // the knee's model is gone; the next gets a new window
-                                    }
-                                writeComparison(run, cl, st, knees);
-                            });
+    return program::runMain(
+        "kneesim-gait", app, argc, argv, cl.outDir, program::OutputKind::Folder, [&](program::ProgramRun& run) {
+            const GaitStudy st = studyOf(cl);
+            std::vector<std::string> knees = cl.knees;
+            if (knees.empty())
+                for (const GaitKnee& k : st.knees) knees.push_back(k.name);
+            std::set<std::string> seen;
+            for (const std::string& k : knees) {
+                st.knee(k);  // InputError before any run
+                if (!seen.insert(k).second) throw InputError("command line", "--knees", "'" + k + "' is listed twice");
+            }
+            if (cl.kneeCase) {
+                if (knees.size() != 1) throw InputError("command line", "--knee-case", "needs exactly one --knees");
+                runKnee(run, st, knees[0], run.out().string(), /*quiet=*/true);
+                return;
+            }
+            // Bad input is found here, before any knee runs (exit 2, nothing written).
+            const GaitCycle cycle = findStudyGaitCycle(st);
+            for (const std::string& k : knees) {
+                const KneeModel model(loadChangedModel(st.knee(k).modelFile, st.knee(k).model, st.modelChanges,
+                                                       "model changes of the " + k + " knee"));
+                loadGaitTrial(st, model);
+            }
+            writeGaitCycleJson(st, cycle, run.file("gait_cycle.json"));
+            const FrameObserver frame = visualize.observer("kneesim-gait");
+            if (cl.jobs > 1 && knees.size() > 1 && !visualize.enabled())
+                runWorkers(run, cl, st, knees);
+            else
+                for (const std::string& k : knees) {
+                    runKnee(run, st, k, run.file(k), false, frame);
+                    visualize.close();  // the knee's model is gone; the next gets a new window
+                }
+            writeComparison(run, cl, st, knees);
+        });
 }

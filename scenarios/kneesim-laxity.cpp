@@ -7,6 +7,7 @@
 // failed, all in OUT.failed; 2 bad input; 130/143 interrupted between load steps).
 #include "kneesim/InputError.h"
 #include "kneesim/LaxityStudy.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/PlotScripts.h"
 #include "program/ProgramRun.h"
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
     CLI::App app{
         "kneesim-laxity: Chapter 3 knee laxity suite (passive flexion, AP/IE/VV stiffness, ligament function)"};
     std::string studyFile = defaultLaxityStudyFile(), outDir = "results/laxity", modelFile;
-    std::vector<std::string> tests, removes, sets;
+    std::vector<std::string> tests;
     std::vector<double> angles;
     std::optional<int> steps, settleAttempts;
     std::optional<double> apOffset_mm, passiveMax_deg, tolerance;
@@ -34,9 +35,8 @@ int main(int argc, char** argv) {
     app.add_option("--angles", angles, "flexion angles (deg) for every load test; default: the study's per test")
         ->delimiter(',')
         ->check(program::FiniteRange(0.0, 120.0));
-    app.add_option("--remove", removes, "ligament bundles to remove, comma-separated (e.g. aACL,pACL)")->delimiter(',');
-    app.add_option("--set", sets,
-                   "BUNDLE.FIELD=VALUE (stiffness, reference_strain, toe_region_strain, damping); repeatable");
+    program::ModelChangeOptions modelChanges;
+    modelChanges.declare(app);
     app.add_option("--out", outDir, "output directory")->capture_default_str();
     app.add_option("--steps", steps, "load steps from zero to each peak")->check(program::FiniteRange(1, 200));
     app.add_option("--ap-offset-ml-mm", apOffset_mm, "medial(-)/lateral(+) offset of the AP force point (mm)")
@@ -60,8 +60,7 @@ int main(int argc, char** argv) {
             for (const auto& t : tests) study.tests.push_back(parseLaxityTest(t, "--tests"));
             if (!angles.empty())
                 for (auto& [test, list] : study.angles_deg) list = angles;
-            study.removeBundles = removes;
-            for (const auto& s : sets) study.ligamentChanges.push_back(parseLigamentChange(s, "--set"));
+            study.modelChanges = modelChanges.changes();
             if (steps) study.options.loadSteps = *steps;
             if (apOffset_mm) study.options.apApplicationOffsetML_m = *apOffset_mm / 1000;
             if (passiveMax_deg) study.options.passiveMaxFlexion_deg = *passiveMax_deg;

@@ -11,6 +11,7 @@
 #include "kneesim/LoadingReport.h"
 #include "kneesim/LoadingSensitivity.h"
 #include "kneesim/SweepRunner.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/PlotScripts.h"
 #include "program/ProgramRun.h"
@@ -32,7 +33,8 @@ namespace {
 
 struct CommandLine {
     std::string studyFile = defaultLoadingStudyFile(), outDir = "results/loading";
-    std::vector<std::string> conditions, sets;
+    std::vector<std::string> conditions;
+    program::ModelChangeOptions modelChanges;
     double duration_s = 0;  // 0: the study's
     bool noPlots = false, sweepCase = false, sensitivity = false, resume = false;
     int jobs = program::defaultSweepJobs();
@@ -42,8 +44,7 @@ void declareOptions(CLI::App& app, CommandLine& cl) {
     app.add_option("--study", cl.studyFile, "loading study file (TOML)")->capture_default_str();
     app.add_option("--out", cl.outDir, "output directory")->capture_default_str();
     app.add_option("--condition", cl.conditions, "run only this condition (repeatable); default: all");
-    app.add_option("--set", cl.sets,
-                   "BUNDLE.FIELD=VALUE, BUNDLE.FIELD+=VALUE or BUNDLE.FIELD*=VALUE: change a ligament (repeatable)");
+    cl.modelChanges.declare(app);
     app.add_option("--duration", cl.duration_s, "simulated time (s); default: the study's")
         ->check(program::FiniteRange(0.01, 600.0));
     app.add_flag("--no-plots", cl.noPlots, "skip the PNG figures");
@@ -59,8 +60,8 @@ void declareOptions(CLI::App& app, CommandLine& cl) {
                  "one sweep case: a single --condition written into --out itself, CMC tables in cmc/, no plots");
 }
 
-void runConditions(program::ProgramRun& run, const LoadingStudy& st, const CommandLine& cl,
-                   const std::vector<ModelOverride>& overrides, program::VisualizeOption& visualize) {
+void runConditions(program::ProgramRun& run, const LoadingStudy& st, const CommandLine& cl, const ModelChanges& changes,
+                   program::VisualizeOption& visualize) {
     const FrameObserver frame = visualize.observer("kneesim-loading");
     std::vector<std::string> names = cl.conditions;
     if (names.empty())
@@ -71,7 +72,7 @@ void runConditions(program::ProgramRun& run, const LoadingStudy& st, const Comma
     std::vector<LoadingConditionResult> results;
     for (const std::string& n : names) {
         results.push_back(runLoadingCondition(
-            st, n, overrides, run.stopToken(),
+            st, n, changes, run.stopToken(),
             [&](const SimTK::State& s, const MuscleCmcWindow& w, double wall) {
                 if (cl.sweepCase) return;
                 std::fprintf(stderr, "\r%-10s t = %5.2f / %.2f s  knee %6.2f deg (target %6.2f)  wall %6.1f s",
@@ -128,8 +129,9 @@ std::string sweepFingerprint(const LoadingStudy& st, double duration_s) {
 }
 
 void runSensitivity(program::ProgramRun& run, const LoadingStudy& st, const CommandLine& cl) {
-    if (!cl.sets.empty() || !cl.conditions.empty())
-        throw InputError("command line", "--sensitivity", "takes neither --set nor --condition (the sweep sets both)");
+    if (cl.modelChanges.given() || !cl.conditions.empty())
+        throw InputError("command line", "--sensitivity",
+                         "takes neither --set nor --remove nor --condition (the sweep sets them)");
     const std::vector<SweepCase> cases = loadingSensitivityCases(st);
     checkSweepCasesAgainstModel(st, cases);  // an unknown bundle is bad input, before any case runs
     SweepOptions opt;
@@ -195,15 +197,13 @@ int main(int argc, char** argv) {
                                              std::to_string(st.analysis.from_s) + " s): the whole run is analysed");
                                     st.analysis.from_s = 0;
                                 }
-                                std::vector<ModelOverride> overrides;
-                                for (const std::string& s : cl.sets)
-                                    overrides.push_back(parseModelOverride(s, "--set"));
+                                const ModelChanges changes = cl.modelChanges.changes();
                                 if (cl.sensitivity && visualize.enabled())
                                     throw InputError("command line", "--visualize",
                                                      "not with --sensitivity (its cases run in worker processes)");
                                 if (cl.sensitivity)
                                     runSensitivity(run, st, cl);
                                 else
-                                    runConditions(run, st, cl, overrides, visualize);
+                                    runConditions(run, st, cl, changes, visualize);
                             });
 }

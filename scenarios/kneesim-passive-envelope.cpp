@@ -12,6 +12,7 @@
 #include "kneesim/ModelFile.h"
 #include "kneesim/StoTable.h"
 #include "kneesim/TibiofemoralJoint.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/ProgramRun.h"
 
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
     app.add_option("--study", studyFile, "laxity study file: the rig's conditions and solver options")
         ->capture_default_str();
     app.add_option("--model", modelFile, "6-dof knee model file; default: the study file's");
+    program::ModelChangeOptions modelChanges;
+    modelChanges.declare(app);
     app.add_option("--out", out, "CSV to write")->capture_default_str();
     app.add_option("--max-flexion", maxFlexion, "deg")->capture_default_str()->check(program::FiniteRange(5.0, 120.0));
     app.add_option("--step", step, "deg")->capture_default_str()->check(program::FiniteRange(0.5, 30.0));
@@ -41,15 +44,18 @@ int main(int argc, char** argv) {
             LaxityStudy study = loadLaxityStudy(studyFile);
             if (tolerance) study.options.equilibrium.forceTolerance = *tolerance;
             if (modelFile.empty()) modelFile = study.modelFile;
-            LaxityRig rig(prepareLaxitySpec(loadModelSpec(modelFile), study.conditions, studyFile));
+            const ModelChanges changes = modelChanges.changes();
+            LaxityRig rig(prepareLaxitySpec(loadChangedModel(modelFile, nullptr, changes, "model changes"),
+                                            study.conditions, studyFile));
             const KneeModel& m = rig.model();
             SimTK::State s = m.initialState();
             const LaxityOptions& o = study.options;
             std::string removed;
             for (const auto& b : study.conditions.removedBundles) removed += (removed.empty() ? "" : ", ") + b;
             std::ostringstream csv;
-            csv << "# Quasi-static passive flexion envelope of " << modelFile << "\n"
-                << "# (kneesim-passive-envelope: zero-load equilibrium of the secondary coordinates and\n"
+            csv << "# Quasi-static passive flexion envelope of " << modelFile << "\n";
+            for (const std::string& n : changes.notes()) csv << "# model changed: " << n << "\n";
+            csv << "# (kneesim-passive-envelope: zero-load equilibrium of the secondary coordinates and\n"
                 << "# the patella at each flexion; gravity off, " << (removed.empty() ? "no bundle" : removed)
                 << " removed, vastii passive).\n"
                 << "knee_flexion_rad,knee_adduction_rad,knee_internal_rotation_rad,knee_tx_m,knee_ty_m,knee_tz_m,"

@@ -8,6 +8,7 @@
 #include "kneesim/InputError.h"
 #include "kneesim/LaxityStudy.h"
 #include "kneesim/PassivePathReport.h"
+#include "program/ModelChangeOptions.h"
 #include "program/NumericOption.h"
 #include "program/ProgramRun.h"
 
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
     bool dynamic = false;
     app.add_option("--study", studyFile, "laxity study file (TOML): conditions and [passive]")->capture_default_str();
     app.add_option("--model", modelFile, "model file (TOML); default: the study file's");
+    program::ModelChangeOptions modelChanges;
+    modelChanges.declare(app);
     app.add_option("--out", outDir, "output directory")->capture_default_str();
     app.add_option("--max-flexion", maxFlexion_deg, "largest flexion (deg); default: the study's")
         ->check(program::FiniteRange(1.0, 120.0));
@@ -39,6 +42,7 @@ int main(int argc, char** argv) {
                             [&](program::ProgramRun& run) {
                                 LaxityStudy study = loadLaxityStudy(studyFile);
                                 if (!modelFile.empty()) study.modelFile = modelFile;
+                                study.modelChanges = modelChanges.changes();
                                 study.tests = {LaxityTest::Passive};
                                 LaxityOptions& o = study.options;
                                 if (dynamic) o.passivePath = LaxityOptions::PassivePath::Dynamic;

@@ -10,6 +10,7 @@
 #include "kneesim/InputError.h"
 #include "kneesim/KneeModel.h"
 #include "kneesim/ModelFile.h"
+#include "kneesim/ModelOverride.h"
 #include "kneesim/Replay.h"
 #include "kneesim/StateTrack.h"
 #include "kneesim/ViewerWindow.h"
@@ -58,7 +59,11 @@ int main(int argc, char** argv) {
     const std::atomic<bool>& stop = *program::stopRequestedFlag();
     try {
         const program::ViewFolder vf = program::resolveViewFolder(folder, modelFile, statesFile);
-        KneeModel model(loadModelSpec(vf.modelFile));
+        // The model the run used: its file and the changes its summary records
+        // (none with --model, which names the model to draw as it is).
+        const ModelChanges changes =
+            (modelFile.empty() && !vf.summaryFile.empty()) ? readRecordedModelChanges(vf.summaryFile) : ModelChanges{};
+        KneeModel model(loadChangedModel(vf.modelFile, nullptr, changes, vf.summaryFile + ": model_changes"));
         model.matter().setShowDefaultGeometry(false);  // Simbody's frame sketches; the scene draws the bodies
         // A gait knee's run: its trial's GRF, drawn as the live view draws it.
         // A trial that cannot be read any more only loses the arrows.

@@ -79,7 +79,7 @@ set_tests_properties(install.consumer PROPERTIES TIMEOUT 900)
 # The zero-lag Butterworth against scipy (butter + sosfiltfilt/filtfilt): a
 # small program writes kneesim's output, the script compares.
 add_executable(zero_lag_butterworth_dump zero_lag_butterworth_dump.cpp)
-target_link_libraries(zero_lag_butterworth_dump PRIVATE analysis)
+target_link_libraries(zero_lag_butterworth_dump PRIVATE signal)
 add_test(NAME py.compare_zero_lag_butterworth_scipy
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/compare_zero_lag_butterworth_scipy.py
                  $<TARGET_FILE:zero_lag_butterworth_dump>)

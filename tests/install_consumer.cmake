@@ -23,6 +23,40 @@ foreach(program consumer consumer_cmc)
   endif()
 endforeach()
 
+# The installed programs start from the scratch prefix on their own (no
+# LD_LIBRARY_PATH: their RUNPATH finds the installed libraries), each answers
+# --help, and one runs end to end: a one-step anterior laxity test at 30 deg
+# writes its table, summary and plot.
+file(GLOB installed_programs "${WORK_DIR}/prefix/bin/kneesim-*")
+list(LENGTH installed_programs n_programs)
+if(n_programs LESS 9)
+  message(FATAL_ERROR "expected the nine kneesim programs in ${WORK_DIR}/prefix/bin, found ${n_programs}")
+endif()
+foreach(program ${installed_programs})
+  execute_process(COMMAND "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH "${program}" --help
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "the installed ${program} --help failed (${rc}): ${err}")
+  endif()
+endforeach()
+execute_process(COMMAND "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH --unset=KNEESIM_MODEL_DIR
+                        "${WORK_DIR}/prefix/bin/kneesim-laxity" --tests ap --angles 30 --steps 1
+                        --out "${WORK_DIR}/laxity"
+                WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "the installed kneesim-laxity failed (${rc}): ${out}${err}")
+endif()
+foreach(f laxity_ap.sto summary.json summary.md)
+  if(NOT EXISTS "${WORK_DIR}/laxity/${f}")
+    message(FATAL_ERROR "the installed kneesim-laxity wrote no ${f} in ${WORK_DIR}/laxity: ${out}${err}")
+  endif()
+endforeach()
+file(GLOB laxity_pngs "${WORK_DIR}/laxity/*.png")
+if(EXISTS /usr/bin/python3 AND NOT laxity_pngs)
+  message(FATAL_ERROR "the installed kneesim-laxity drew no plot (its installed scripts): ${out}${err}")
+endif()
+message(STATUS "installed kneesim-laxity: ${out}")
+
 # The installed plot scripts (what the installed programs run, from
 # share/kneesim/tools) find the modules they import there: each one is
 # imported by Debian's python3 (the scripts' own main() is not run), and a

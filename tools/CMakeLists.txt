@@ -3,8 +3,9 @@
 # their reader sto.py; run by the programs' layer, scenarios/program) and the
 # analysis library KneeSim::analysis: general measurement and measured-data I/O
 # that know no chapter or model (gait trials: OpenSim ExternalLoads, trial
-# mapping, gait cycle, body weight; filters and helical axes). The chapters'
-# protocols live in KneeSim::scenarios.
+# mapping, gait cycle, body weight; helical axes), on top of the signal
+# processing library KneeSim::signal (signal/: filters; added by the top-level
+# CMakeLists.txt before cmc). The chapters' protocols live in KneeSim::scenarios.
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 # OpenSim ExternalLoads .xml files (ExternalLoadsFile.cpp); Debian libpugixml-dev.
 find_package(pugixml 1.11 REQUIRED CONFIG)
@@ -17,7 +18,7 @@ set_target_properties(analysis PROPERTIES OUTPUT_NAME kneesim_analysis EXPORT_NA
 target_include_directories(analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/analysis/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(analysis PUBLIC knee_plugin PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen
+target_link_libraries(analysis PUBLIC knee_plugin signal PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen
   pugixml::pugixml tomlplusplus::tomlplusplus)
 install(TARGETS analysis EXPORT KneeSimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

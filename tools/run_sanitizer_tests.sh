@@ -17,7 +17,10 @@ build=${KNEESIM_ASAN_BUILD_DIR:-$here/build-asan}
 jobs=${KNEESIM_JOBS:-$(nproc)}
 
 launcher=()
-if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if command -v ccache > /dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$here"  # as tools/setup.sh: clones share cache entries
+fi
 start=$SECONDS
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
       -DKNEESIM_BUILD_FUZZERS=ON -DKNEESIM_BUILD_BENCHMARKS=OFF -DKNEESIM_PYTHON=OFF "${launcher[@]}"

@@ -10,6 +10,9 @@ jobs=${KNEESIM_JOBS:-$(nproc)}
 # Every Debian package the project, its tests and its tools need: this list is
 # the one place to add one.
 packages=(build-essential cmake pkg-config git
+          # a compiler cache: rebuilds and fresh clones on the same machine
+          # compile only what changed (CCACHE_BASEDIR below)
+          ccache
           libsimbody-dev libeigen3-dev libassimp-dev coinor-libipopt-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
           googletest libgtest-dev libbenchmark-dev
@@ -43,6 +46,11 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 launcher=()
-if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if command -v ccache > /dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Paths below the checkout hashed relative to it: another clone of the same
+  # commit (CI's fresh clone) hits the same cache entries.
+  export CCACHE_BASEDIR="$here"
+fi
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build "$build" -j "$jobs"

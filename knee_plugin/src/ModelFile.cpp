@@ -1,7 +1,7 @@
 // Model file reader: TOML -> validated ModelSpec. See ModelFile.h for the format.
 #include "kneesim/ModelFile.h"
 
-#include "TomlFields.h"
+#include "kneesim/detail/TomlFields.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #include "kneesim/StudyLoadFile.h"
 
-#include "TomlFields.h"
+#include "kneesim/detail/TomlFields.h"
 
 #include <filesystem>
 

@@ -132,14 +132,18 @@ def load_model(path, set=(), remove=()):
 def run_laxity(study=None, model=None, tests=None, angles=None, remove=None, set=None, steps=None,
                ap_offset_ml_mm=None, passive_max_flexion=None, tolerance=None, settle_attempts=None,
                passive_dynamic=False, out=None, progress=None):
-    """The Chapter 3 laxity suite (kneesim-laxity's options): tests from
-    "passive", "ap", "ie", "vv"; angles in deg for every load test; remove
-    bundles; set "BUNDLE.FIELD=VALUE" changes. Tables laxity_<test> and
+    """The Chapter 3 laxity suite (kneesim-laxity's options): ``model`` a
+    model file's path or a ModelSpec (load_model, changed with set_ligament
+    and friends: the run uses that object and writes it into the results
+    folder as model.toml); tests from "passive", "ap", "ie", "vv"; angles in
+    deg for every load test; remove bundles, then set changes
+    ("BUNDLE.FIELD=VALUE", "+=VALUE", "*=VALUE"), as every program's --remove
+    and --set. Tables laxity_<test> and
     passive_flexion; a failed load curve is counted in info["failed_runs"].
     ``progress(d)`` is called before each run with d = {"done", "total",
     "what", "warning"}; an exception it raises stops the suite (raised after
     the results are written)."""
-    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model or ""), list(tests or []),
+    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model), list(tests or []),
                 [float(a) for a in (angles or [])], list(remove or []), list(set or []), steps, ap_offset_ml_mm,
                 passive_max_flexion, tolerance, settle_attempts, bool(passive_dynamic), progress=progress)
 
@@ -150,8 +154,9 @@ def run_knee_flexion(out=None, check=True, progress=None, **options):
     optimizer, linear_path, activation_change_time, accuracy, min_flexion,
     max_flexion, frequency, ankle, kp, kv, ankle_kp, ankle_kv, reserve,
     targets, prescribe={"coordinate": file}, low_pass, external_load,
-    load_body, load_force, load_point, load_torque, load_frame), and set
-    (ligament overrides "BUNDLE.FIELD=VALUE", "+=", "*=", as kneesim-loading's --set).
+    load_body, load_force, load_point, load_torque, load_frame), set and
+    remove (as every program's --set and --remove). ``model`` is a path or a
+    ModelSpec, as in run_laxity.
     ``progress(d)`` is called after every window with d = {"time_s",
     "wall_s", "target", "value", "error"} (per tracked coordinate, rad or m);
     an exception it raises stops the run after that window."""
@@ -160,8 +165,8 @@ def run_knee_flexion(out=None, check=True, progress=None, **options):
 
 def run_loading(out=None, check=True, progress=None, **options):
     """The Chapter 4 loading study (kneesim-loading without --sensitivity):
-    study, condition (a name or a list; default all), set (overrides with =,
-    += or *=), duration. Tables "<condition>/<table>"; the comparison's
+    study, model (a path or a ModelSpec, as in run_laxity), condition (a name
+    or a list; default all), set and remove (as --set, --remove), duration. Tables "<condition>/<table>"; the comparison's
     summary is ``summary`` when baseline and contrast both ran. ``progress``
     as run_knee_flexion's, with "condition" in its dict."""
     return _run(_kneesim._run_loading, out, check, _kwargs(options), progress=progress)
@@ -169,7 +174,8 @@ def run_loading(out=None, check=True, progress=None, **options):
 
 def run_gait(out=None, check=True, progress=None, **options):
     """One knee of the Chapter 5 gait study (kneesim-gait's options): study,
-    knee (default the study's first), ik, grf, external_loads, mapping,
-    duration (s after heel strike), cycle_fraction. ``progress`` as
+    knee (default the study's first), model (that knee's model: a path or a
+    ModelSpec, as in run_laxity), set and remove (as --set, --remove), ik, grf,
+    external_loads, mapping, duration (s after heel strike), cycle_fraction. ``progress`` as
     run_knee_flexion's."""
     return _run(_kneesim._run_gait, out, check, _kwargs(options), progress=progress)

@@ -5,12 +5,14 @@
 // arguments the way the programs fill it from their options (scenarios/kneesim-*.cpp),
 // call the study's run() with the GIL released, and call its writers; the
 // package (python/kneesim/__init__.py) reads the written tables and summary.
+#include "kneesim/ModelOverride.h"
 #include "kneesim/StudyRun.h"
 
 #include <pybind11/pybind11.h>
 
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -80,6 +82,21 @@ py::dict outcomeDict(const StudyOutcome& outcome);
 /// may be nan or inf; the programs' option checks refuse them too).
 double finiteArgument(const std::string& name, double v);
 
+/// A run's `model` keyword: a model file's path, or a ModelSpec (the Python
+/// object a user loaded and changed). A ModelSpec is written into `out` as
+/// model.toml (a variant of the file it was read from: ModelVariantFile.h), so
+/// the results folder names a file that rebuilds the model that ran.
+struct ModelChoice {
+    std::string file;
+    std::shared_ptr<const ModelSpec> spec;  ///< null for a path
+};
+/// Nothing for None; InputError naming `keyword` for any other type. Needs the GIL.
+std::optional<ModelChoice> modelChoice(py::handle value, const std::string& keyword, const std::string& out);
+
+/// The `set` and `remove` keywords (one string or a list each), as the
+/// programs' --set and --remove (ModelOverride.h).
+ModelChanges modelChangesOf(const std::vector<std::string>& set, const std::vector<std::string>& remove);
+
 /// Keyword arguments of a run() binding, read by name; an unknown name or a
 /// value of the wrong type is an InputError naming it (a typo must not be
 /// silently ignored, as in the model files).
@@ -101,6 +118,8 @@ public:
     std::optional<double> number(const std::string& key) const;
     /// One string or a list of them; empty if not given.
     std::vector<std::string> names(const std::string& key) const;
+    /// The value as given (None if not given).
+    py::object raw(const std::string& key) const;
 
 private:
     [[noreturn]] void badType(const std::string& key) const;

@@ -16,8 +16,8 @@ namespace kneesim::python {
 
 namespace {
 
-const std::vector<std::string> kOptions = {"study",          "knee",    "ik",       "grf",
-                                           "external_loads", "mapping", "duration", "cycle_fraction"};
+const std::vector<std::string> kOptions = {"study", "knee",           "model",   "set",      "remove",        "ik",
+                                           "grf",   "external_loads", "mapping", "duration", "cycle_fraction"};
 
 py::dict runGait(const std::string& out, const py::dict& kwargs, py::object progress) {
     const Options o(kwargs, kOptions);
@@ -36,6 +36,13 @@ py::dict runGait(const std::string& out, const py::dict& kwargs, py::object prog
     }
     const std::string knee = o.get<std::string>("knee").value_or(st.knees.empty() ? "" : st.knees.front().name);
     st.knee(knee);  // InputError listing the knees, before any work
+    if (const std::optional<ModelChoice> m = modelChoice(o.raw("model"), "model", out))
+        for (GaitKnee& k : st.knees)
+            if (k.name == knee) {
+                k.modelFile = m->file;
+                k.model = m->spec;
+            }
+    st.modelChanges = modelChangesOf(o.names("set"), o.names("remove"));
 
     InterruptibleRun guard(std::move(progress));
     py::dict d;

@@ -14,44 +14,28 @@ namespace kneesim::python {
 
 namespace {
 
-const std::vector<std::string> kOptions = {"study",
-                                           "model",
-                                           "duration",
-                                           "capacity",
-                                           "passive_path",
-                                           "window",
-                                           "optimizer",
-                                           "linear_path",
-                                           "activation_change_time",
-                                           "accuracy",
-                                           "min_flexion",
-                                           "max_flexion",
-                                           "frequency",
-                                           "ankle",
-                                           "kp",
-                                           "kv",
-                                           "ankle_kp",
-                                           "ankle_kv",
-                                           "reserve",
-                                           "targets",
-                                           "prescribe",
-                                           "low_pass",
-                                           "external_load",
-                                           "load_body",
-                                           "load_force",
-                                           "load_point",
-                                           "load_torque",
-                                           "load_frame",
-                                           "set"};
+const std::vector<std::string> kOptions = {"study",      "model",         "duration",
+                                           "capacity",   "passive_path",  "window",
+                                           "optimizer",  "linear_path",   "activation_change_time",
+                                           "accuracy",   "min_flexion",   "max_flexion",
+                                           "frequency",  "ankle",         "kp",
+                                           "kv",         "ankle_kp",      "ankle_kv",
+                                           "reserve",    "targets",       "prescribe",
+                                           "low_pass",   "external_load", "load_body",
+                                           "load_force", "load_point",    "load_torque",
+                                           "load_frame", "set",           "remove"};
 
 // kneesim-cmc.cpp's declareOptions() and main(), option by option.
-KneeFlexionStudy studyOf(const Options& o) {
+KneeFlexionStudy studyOf(const Options& o, const std::string& out) {
     KneeFlexionStudy st = loadKneeFlexionStudy(o.get<std::string>("study").value_or(defaultKneeFlexionStudyFile()));
     KneeFlexionTaskOptions& task = st.task;
     auto setNumber = [&](const char* key, double& field) {
         if (const auto v = o.number(key)) field = *v;
     };
-    if (const auto v = o.get<std::string>("model")) st.modelFile = *v;
+    if (const std::optional<ModelChoice> m = modelChoice(o.raw("model"), "model", out)) {
+        st.modelFile = m->file;
+        st.model = m->spec;
+    }
     setNumber("duration", st.duration_s);
     if (!(st.duration_s > 0)) throw InputError("python", "duration", "expected a positive simulated time (s)");
     if (const auto v = o.get<std::string>("capacity")) {
@@ -96,9 +80,8 @@ KneeFlexionStudy studyOf(const Options& o) {
             frame == "body" ? LoadFrame::Body : LoadFrame::Ground;
         st.externalLoad = load;
     }
-    // Beyond kneesim-cmc's options: ligament changes as kneesim-loading's --set
-    // (the study's modelOverrides, applied before the model is built).
-    for (const std::string& text : o.names("set")) st.modelOverrides.push_back(parseModelOverride(text, "set"));
+    // kneesim-cmc's --set and --remove (applied before the model is built).
+    st.modelChanges = modelChangesOf(o.names("set"), o.names("remove"));
     return st;
 }
 
@@ -110,7 +93,7 @@ py::dict runKneeFlexion(const std::string& out, const py::dict& kwargs, py::obje
     std::string report;
     StudyOutcome outcome;
     double simulated = 0, wall = 0;
-    const KneeFlexionStudy st = studyOf(o);
+    const KneeFlexionStudy st = studyOf(o, out);
     {
         py::gil_scoped_release nogil;
         const KneeFlexionResult r = runKneeFlexionStudy(

@@ -13,7 +13,8 @@ namespace kneesim::python {
 namespace {
 
 struct LaxityArguments {
-    std::string study, model, out;
+    std::string study, out;
+    py::object model = py::none();  // a path or a ModelSpec
     std::vector<std::string> tests, remove, set;
     std::vector<double> angles;
     std::optional<int> steps, settleAttempts;
@@ -24,14 +25,16 @@ struct LaxityArguments {
 // kneesim-laxity.cpp's main(), option by option.
 LaxityStudy studyOf(const LaxityArguments& a) {
     LaxityStudy study = loadLaxityStudy(a.study.empty() ? defaultLaxityStudyFile() : a.study);
-    if (!a.model.empty()) study.modelFile = a.model;
+    if (const std::optional<ModelChoice> m = modelChoice(a.model, "model", a.out)) {
+        study.modelFile = m->file;
+        study.model = m->spec;
+    }
     if (!a.tests.empty()) study.tests.clear();
     for (const auto& t : a.tests) study.tests.push_back(parseLaxityTest(t, "tests"));
     for (double v : a.angles) finiteArgument("angles", v);
     if (!a.angles.empty())
         for (auto& [test, list] : study.angles_deg) list = a.angles;
-    study.removeBundles = a.remove;
-    for (const auto& s : a.set) study.ligamentChanges.push_back(parseLigamentChange(s, "set"));
+    study.modelChanges = modelChangesOf(a.set, a.remove);
     if (a.steps && *a.steps < 1) throw InputError("python", "steps", "expected at least 1 load step");
     if (a.settleAttempts && *a.settleAttempts < 0) throw InputError("python", "settle_attempts", "expected >= 0");
     if (a.tolerance && !(*a.tolerance > 0)) throw InputError("python", "tolerance", "expected a positive number");
@@ -48,9 +51,9 @@ LaxityStudy studyOf(const LaxityArguments& a) {
 py::dict runLaxity(const LaxityArguments& a, py::object progress) {
     InterruptibleRun guard(std::move(progress));
     LaxitySuiteResults res;
+    const LaxityStudy study = studyOf(a);  // with the GIL: reads the model argument
     {
         py::gil_scoped_release nogil;
-        const LaxityStudy study = studyOf(a);
         res = runLaxityStudy(study, guard.token(), [&](const LaxityProgress& p) {
             guard.poll([&] {
                 py::dict d;
@@ -80,11 +83,11 @@ void bindLaxity(py::module_& m) {
     m.def("default_laxity_study_file", &defaultLaxityStudyFile);
     m.def(
         "_run_laxity",
-        [](const std::string& out, const std::string& study, const std::string& model,
-           const std::vector<std::string>& tests, const std::vector<double>& angles,
-           const std::vector<std::string>& remove, const std::vector<std::string>& set, std::optional<int> steps,
-           std::optional<double> apOffset, std::optional<double> passiveMax, std::optional<double> tolerance,
-           std::optional<int> settleAttempts, bool passiveDynamic, py::object progress) {
+        [](const std::string& out, const std::string& study, py::object model, const std::vector<std::string>& tests,
+           const std::vector<double>& angles, const std::vector<std::string>& remove,
+           const std::vector<std::string>& set, std::optional<int> steps, std::optional<double> apOffset,
+           std::optional<double> passiveMax, std::optional<double> tolerance, std::optional<int> settleAttempts,
+           bool passiveDynamic, py::object progress) {
             LaxityArguments a;
             a.out = out;
             a.study = study;
@@ -101,12 +104,12 @@ void bindLaxity(py::module_& m) {
             a.passiveDynamic = passiveDynamic;
             return runLaxity(a, std::move(progress));
         },
-        py::arg("out"), py::arg("study") = "", py::arg("model") = "", py::arg("tests") = std::vector<std::string>{},
-        py::arg("angles") = std::vector<double>{}, py::arg("remove") = std::vector<std::string>{},
-        py::arg("set") = std::vector<std::string>{}, py::arg("steps") = py::none(),
-        py::arg("ap_offset_ml_mm") = py::none(), py::arg("passive_max_flexion") = py::none(),
-        py::arg("tolerance") = py::none(), py::arg("settle_attempts") = py::none(), py::arg("passive_dynamic") = false,
-        py::arg("progress") = py::none());
+        py::arg("out"), py::arg("study") = "", py::arg("model") = py::none(),
+        py::arg("tests") = std::vector<std::string>{}, py::arg("angles") = std::vector<double>{},
+        py::arg("remove") = std::vector<std::string>{}, py::arg("set") = std::vector<std::string>{},
+        py::arg("steps") = py::none(), py::arg("ap_offset_ml_mm") = py::none(),
+        py::arg("passive_max_flexion") = py::none(), py::arg("tolerance") = py::none(),
+        py::arg("settle_attempts") = py::none(), py::arg("passive_dynamic") = false, py::arg("progress") = py::none());
 }
 
 }  // namespace kneesim::python

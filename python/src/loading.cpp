@@ -16,7 +16,7 @@ namespace kneesim::python {
 
 namespace {
 
-const std::vector<std::string> kOptions = {"study", "condition", "set", "duration"};
+const std::vector<std::string> kOptions = {"study", "model", "condition", "set", "remove", "duration"};
 
 py::dict runLoading(const std::string& out, const py::dict& kwargs, py::object progress) {
     const Options o(kwargs, kOptions);
@@ -35,8 +35,11 @@ py::dict runLoading(const std::string& out, const py::dict& kwargs, py::object p
     if (names.empty())
         for (const LoadingCondition& c : st.conditions) names.push_back(c.name);
     for (const std::string& n : names) st.condition(n);  // InputError before any run
-    std::vector<ModelOverride> overrides;
-    for (const std::string& s : o.names("set")) overrides.push_back(parseModelOverride(s, "set"));
+    if (const std::optional<ModelChoice> m = modelChoice(o.raw("model"), "model", out)) {
+        st.flexion.modelFile = m->file;
+        st.flexion.model = m->spec;
+    }
+    const ModelChanges changes = modelChangesOf(o.names("set"), o.names("remove"));
 
     InterruptibleRun guard(std::move(progress));
     std::vector<LoadingConditionResult> results;
@@ -44,7 +47,7 @@ py::dict runLoading(const std::string& out, const py::dict& kwargs, py::object p
     {
         py::gil_scoped_release nogil;
         for (const std::string& n : names) {
-            results.push_back(runLoadingCondition(st, n, overrides, guard.token(),
+            results.push_back(runLoadingCondition(st, n, changes, guard.token(),
                                                   [&](const SimTK::State& s, const MuscleCmcWindow& w, double wall) {
                                                       guard.poll([&] {
                                                           py::dict d = windowProgress(s.getTime(), wall, w);

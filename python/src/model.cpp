@@ -10,6 +10,7 @@
 #include "kneesim/LigamentSet.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/ModelOverride.h"
+#include "kneesim/ModelVariantFile.h"
 #include "kneesim/Version.h"
 
 #include <pybind11/stl.h>
@@ -42,15 +43,10 @@ py::dict ligamentDict(const LigamentSpec& l) {
     return d;
 }
 
-// Remove, then change (the laxity study's order: LaxityStudy.cpp).
+// Remove, then change: the programs' --remove and --set (ModelOverride.h).
 ModelSpec loadWithOverrides(const std::string& path, const std::vector<std::string>& sets,
                             const std::vector<std::string>& removes) {
-    ModelSpec spec = loadModelSpec(path);
-    for (const std::string& b : removes) removeLigament(spec, b, "remove");
-    std::vector<ModelOverride> overrides;
-    for (const std::string& s : sets) overrides.push_back(parseModelOverride(s, "set"));
-    applyModelOverrides(spec, overrides, "set");
-    return spec;
+    return loadChangedModel(path, nullptr, modelChangesOf(sets, removes), "load_model");
 }
 
 // Each bundle's length (m), slack length (m), strain and tension (N) at the
@@ -86,7 +82,9 @@ void bindModel(py::module_& m) {
           "the built-in models: $KNEESIM_MODEL_DIR, else the source tree's models/, else the installed copy");
 
     py::class_<ModelSpec>(m, "ModelSpec",
-                          "A model file's validated data (ModelSpec.h); change ligaments here, then build().")
+                          "A model file's validated data (ModelSpec.h). Change its ligaments here, then pass it "
+                          "as model= to any run_* (the run uses this object, and writes it into its results "
+                          "folder as model.toml), build it with build_model(), or save it with write().")
         .def_readonly("name", &ModelSpec::name)
         .def_readonly("source_file", &ModelSpec::sourceFile)
         .def_property_readonly("ligament_names",
@@ -129,7 +127,16 @@ void bindModel(py::module_& m) {
         .def(
             "remove_ligament", [](ModelSpec& s, const std::string& b) { removeLigament(s, b, "remove_ligament"); },
             py::arg("bundle"))
-        .def("copy", [](const ModelSpec& s) { return ModelSpec(s); });
+        .def("copy", [](const ModelSpec& s) { return ModelSpec(s); })
+        .def(
+            "write", [](const ModelSpec& s, const std::string& path) { writeModelVariant(s, path); }, py::arg("path"),
+            "Write the model as a model file: a variant of source_file with the ligament changes made since "
+            "(remove_ligaments, [ligament_overrides]), read back and checked (ModelVariantFile.h).")
+        .def("__repr__", [](const ModelSpec& s) {
+            return "<kneesim.ModelSpec '" + s.name + "' from " + s.sourceFile + ": " + std::to_string(s.bodies.size()) +
+                   " bodies, " + std::to_string(s.ligaments.size()) + " ligament bundles, " +
+                   std::to_string(s.muscles.size()) + " muscles>";
+        });
 
     m.def(
         "load_model",

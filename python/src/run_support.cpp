@@ -3,9 +3,12 @@
 #include "Bindings.h"
 
 #include "kneesim/InputError.h"
+#include "kneesim/ModelVariantFile.h"
 #include "kneesim/MuscleCmc.h"
 
 #include <pybind11/stl.h>
+
+#include <filesystem>
 
 namespace kneesim::python {
 
@@ -69,6 +72,34 @@ std::vector<std::string> Options::names(const std::string& key) const {
     if (d_.contains(key.c_str()) && py::isinstance<py::str>(d_[key.c_str()]))
         return {d_[key.c_str()].cast<std::string>()};
     return get<std::vector<std::string>>(key).value_or(std::vector<std::string>{});
+}
+
+py::object Options::raw(const std::string& key) const {
+    if (!d_.contains(key.c_str())) return py::none();
+    return d_[key.c_str()];
+}
+
+std::optional<ModelChoice> modelChoice(py::handle value, const std::string& keyword, const std::string& out) {
+    if (value.is_none()) return std::nullopt;
+    if (py::isinstance<py::str>(value)) {
+        const std::string file = value.cast<std::string>();
+        if (file.empty()) return std::nullopt;  // the study file's model
+        return ModelChoice{file, nullptr};
+    }
+    if (py::isinstance<ModelSpec>(value)) {
+        auto spec = std::make_shared<const ModelSpec>(value.cast<const ModelSpec&>());
+        std::filesystem::create_directories(out);
+        const std::string file = (std::filesystem::path(out) / "model.toml").string();
+        writeModelVariant(*spec, file);
+        return ModelChoice{file, std::move(spec)};
+    }
+    throw InputError("python", keyword,
+                     "expected a model file's path or a kneesim.ModelSpec, got " +
+                         std::string(py::str(py::type::of(value).attr("__name__"))));
+}
+
+ModelChanges modelChangesOf(const std::vector<std::string>& set, const std::vector<std::string>& remove) {
+    return parseModelChanges(set, remove, "set", "remove");
 }
 
 void Options::badType(const std::string& key) const {

@@ -192,7 +192,10 @@ GaitKneeAnalysis analyseGaitKnee(const std::string& knee, const std::string& mod
     if (states.numRows() < 2) throw InputError(statesPath, "rows", "fewer than 2 rows: nothing to analyse");
     const BodyWeight bw(cycle.bodyWeight_N, cycle.source + ": body_weight_N");
 
-    KneeModel model(loadModelSpec(modelFile));
+    // The model the run used: its file with the changes its summary records.
+    const fs::path summary = folder / "summary.json";
+    if (fs::exists(summary)) a.modelChanges = readRecordedModelChanges(summary.string());
+    KneeModel model(loadChangedModel(modelFile, nullptr, a.modelChanges, summary.string() + ": model_changes"));
     SimTK::State s = model.initialState();
 
     // 1. Filter every coordinate over the whole record (uniform: one row per window).

@@ -216,7 +216,7 @@ void writePhases(const GaitKneeAnalysis& a, const GaitCycleInfo& c, const std::s
 std::vector<PressureMapRecord> writeKneePressureMaps(const GaitReportConfig& config, const GaitKneeAnalysis& k,
                                                      const GaitCycleInfo& c, const fs::path& folder) {
     if (config.pressureMaps.empty()) return {};
-    KneeModel model(loadModelSpec(k.modelFile));
+    KneeModel model(loadChangedModel(k.modelFile, nullptr, k.modelChanges, k.folder + ": model_changes"));
     if (!model.contact()) return {};
     const std::string statesPath = (folder / "states.sto").string();
     const StoTable states = readStoFile(statesPath);

@@ -1,6 +1,7 @@
 #include "kneesim/GaitStudy.h"
 
 #include "CmcSettingsFields.h"
+#include "ModelChangesJson.h"
 #include "ReportFormat.h"
 #include "StudyFile.h"
 
@@ -80,7 +81,10 @@ GaitStudy loadGaitStudy(const std::string& path) {
         allowed.push_back(name);
         const detail::FieldTable kt = k.reqTable(name);
         kt.allowOnly({"model", "capacity"});
-        GaitKnee g{name, file.resolve(kt.reqString("model")), detail::reqCapacity(kt)};
+        GaitKnee g;
+        g.name = name;
+        g.modelFile = file.resolve(kt.reqString("model"));
+        g.capacity = detail::reqCapacity(kt);
         st.knees.push_back(g);
     }
     k.allowOnly(allowed);  // a knee table not in `order` is refused
@@ -281,7 +285,8 @@ GaitKneeResult runGaitKnee(const GaitStudy& st, const std::string& kneeName, Sto
     std::vector<GaitAppliedLoad> grf;  // inGround: force and point in ground, the CoP check below applies
     SimTK::State s;
     try {
-        r.model = std::make_unique<KneeModel>(loadModelSpec(knee.modelFile));
+        r.model = std::make_unique<KneeModel>(loadChangedModel(knee.modelFile, knee.model, st.modelChanges,
+                                                               "model changes of the " + kneeName + " knee"));
         KneeModel& model = *r.model;
         r.trial = loadGaitTrial(st, model);
         const GaitTrial& tr = r.trial;
@@ -386,6 +391,7 @@ void writeGaitKneeResults(const GaitStudy& st, const GaitKneeResult& r, const st
     nlohmann::json js;
     js["knee"] = r.knee;
     js["model"] = knee.modelFile;
+    js["model_changes"] = detail::modelChangesJson(st.modelChanges);
     js["capacity_mode"] = knee.capacity;
     js["study"] = st.studyFile;
     js["trial"] = {{"ik", r.trial.ikFile},
@@ -413,9 +419,10 @@ void writeGaitKneeResults(const GaitStudy& st, const GaitKneeResult& r, const st
     js["tracking_from_s"] = c.start_s;
     js["tracking"] = nlohmann::json::array();
     std::ostringstream md;
-    md << "# Gait (seed Chapter 5): " << r.knee << " knee\n\nModel: `" << knee.modelFile
-       << "`  \nCapacity mode: " << knee.capacity << "  \nCycle: heel strike " << c.start_s << " s, toe-off "
-       << c.toeOff_s << " s, next heel strike " << c.end_s << " s (threshold " << c.threshold_N
+    md << "# Gait (seed Chapter 5): " << r.knee << " knee\n\nModel: `" << knee.modelFile << "`  \n";
+    for (const std::string& n : st.modelChanges.notes()) md << "Model changed: " << n << "  \n";
+    md << "Capacity mode: " << knee.capacity << "  \nCycle: heel strike " << c.start_s << " s, toe-off " << c.toeOff_s
+       << " s, next heel strike " << c.end_s << " s (threshold " << c.threshold_N
        << " N)  \nSimulated: " << r.trial.simulatedStart_s << " to " << r.trial.simulatedStart_s + r.simulated_s
        << " s (lead-in " << st.leadIn_s << " s before heel strike) in " << r.recorder->numWindows() << " windows; wall "
        << r.wall_s << " s (" << perSim << " wall-s per simulated s)  \n"

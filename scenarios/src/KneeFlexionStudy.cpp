@@ -1,6 +1,7 @@
 #include "kneesim/KneeFlexionStudy.h"
 
 #include "CmcSettingsFields.h"
+#include "ModelChangesJson.h"
 #include "ReportFormat.h"
 #include "StudyFile.h"
 
@@ -111,9 +112,8 @@ SetUp setUp(const KneeFlexionStudy& study) {
         throw InputError(study.studyFile, "cmc.capacity",
                          "expected constrained, coupled or plain, got '" + study.capacity + "'");
     SetUp u;
-    ModelSpec spec = loadModelSpec(study.modelFile);
-    applyModelOverrides(spec, study.modelOverrides, "model overrides of " + study.studyFile);
-    u.model = std::make_unique<KneeModel>(spec);
+    u.model = std::make_unique<KneeModel>(
+        loadChangedModel(study.modelFile, study.model, study.modelChanges, "model changes of " + study.studyFile));
     KneeModel& model = *u.model;
     MuscleCmcSettings settings = study.settings;
     detail::applyCapacity(study.capacity, study.passivePathFile, settings);
@@ -222,15 +222,17 @@ void writeKneeFlexionResults(const KneeFlexionStudy& study, const KneeFlexionRes
         posture += p.str();
     }
     std::ostringstream md;
-    md << "# CMC knee-flexion task\n\nModel: `" << study.modelFile << "`  \nCapacity mode: " << study.capacity
-       << "  \nTask: knee flexion " << o.minFlexion_deg << "-" << o.maxFlexion_deg << " deg at " << o.frequency_Hz
-       << " Hz; ankle at " << o.ankleAngle_deg << " deg; " << posture << " (held)  \nSimulated: " << r.simulated_s
-       << " s in " << rec.numWindows() << " windows; wall time " << r.wall_s << " s ("
-       << (r.simulated_s > 0 ? r.wall_s / r.simulated_s : 0) << " wall-s per simulated s)\n\n";
+    md << "# CMC knee-flexion task\n\nModel: `" << study.modelFile << "`  \n";
+    for (const std::string& n : study.modelChanges.notes()) md << "Model changed: " << n << "  \n";
+    md << "Capacity mode: " << study.capacity << "  \nTask: knee flexion " << o.minFlexion_deg << "-"
+       << o.maxFlexion_deg << " deg at " << o.frequency_Hz << " Hz; ankle at " << o.ankleAngle_deg << " deg; "
+       << posture << " (held)  \nSimulated: " << r.simulated_s << " s in " << rec.numWindows() << " windows; wall time "
+       << r.wall_s << " s (" << (r.simulated_s > 0 ? r.wall_s / r.simulated_s : 0) << " wall-s per simulated s)\n\n";
     if (r.outcome.failed) md << "**FAILED:** " << r.outcome.failure.cause << "\n\n";
     if (r.outcome.interrupted) md << "**INTERRUPTED** at t = " << r.simulated_s << " s\n\n";
     nlohmann::json js;
     js["model"] = study.modelFile;
+    js["model_changes"] = detail::modelChangesJson(study.modelChanges);
     js["study"] = study.studyFile;
     js["capacity_mode"] = study.capacity;
     js["simulated_s"] = r.simulated_s;

@@ -12,18 +12,6 @@
 
 namespace kneesim {
 
-LigamentChange parseLigamentChange(const std::string& s, const std::string& origin) {
-    const size_t dot = s.find('.'), eq = s.find('=');
-    if (dot == std::string::npos || eq == std::string::npos || eq < dot || dot == 0 || eq == dot + 1)
-        throw InputError(origin, s, "expected BUNDLE.FIELD=VALUE");
-    const std::string value = s.substr(eq + 1);
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(v))
-        throw InputError(origin, s, "the value is not a finite number");
-    return {s.substr(0, dot), s.substr(dot + 1, eq - dot - 1), v, s};
-}
-
 std::string defaultLaxityStudyFile() {
     return defaultModelDirectory() + "/studies/laxity.toml";
 }
@@ -97,15 +85,8 @@ LaxitySuiteResults runLaxityStudy(const LaxityStudy& study, StopToken stop, cons
     res.removedByConditions = study.conditions.removedBundles;
     res.literature = loadLaxityLiterature(study.literatureFile);
 
-    ModelSpec spec = loadModelSpec(study.modelFile);
-    for (const auto& b : study.removeBundles) {
-        removeLigament(spec, b, "--remove");
-        res.notes.push_back("removed " + b);
-    }
-    for (const LigamentChange& c : study.ligamentChanges) {
-        setLigamentParameter(spec, c.bundle, c.field, c.value, "--set");
-        res.notes.push_back("set " + c.text);
-    }
+    const ModelSpec spec = loadChangedModel(study.modelFile, study.model, study.modelChanges, "model changes");
+    for (const std::string& n : study.modelChanges.notes()) res.notes.push_back(n);
     const LaxityRig rig(prepareLaxitySpec(spec, study.conditions, study.studyFile + ": conditions.removed_bundles"));
     res.bundles = rig.bundleNames();
 

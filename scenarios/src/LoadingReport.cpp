@@ -1,5 +1,6 @@
 #include "kneesim/LoadingReport.h"
 
+#include "ModelChangesJson.h"
 #include "ReportFormat.h"
 
 #include "kneesim/PressureMaps.h"
@@ -106,6 +107,7 @@ void writeLoadingCondition(const LoadingStudy& study, const LoadingConditionResu
     js["condition"] = r.condition;
     js["study"] = study.studyFile;
     js["model"] = study.flexion.modelFile;
+    js["model_changes"] = detail::modelChangesJson(r.modelChanges);
     js["simulated_s"] = r.run.simulated_s;
     js["wall_s"] = r.run.wall_s;
     js["wall_s_per_simulated_s"] = num(perSim);

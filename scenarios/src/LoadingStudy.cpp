@@ -138,7 +138,7 @@ LoadingStudy loadLoadingStudy(const std::string& path) {
 }
 
 LoadingConditionResult runLoadingCondition(
-    const LoadingStudy& study, const std::string& name, const std::vector<ModelOverride>& overrides, StopToken stop,
+    const LoadingStudy& study, const std::string& name, const ModelChanges& changes, StopToken stop,
     const std::function<void(const SimTK::State&, const MuscleCmcWindow&, double)>& progress,
     const FrameObserver& frame) {
     const LoadingCondition& c = study.condition(name);
@@ -146,10 +146,14 @@ LoadingConditionResult runLoadingCondition(
     fs.studyFile = study.studyFile;
     for (const std::string& n : c.linearForces) fs.linearLoads.push_back(*study.loads.findLinearForce(n));
     for (const std::string& n : c.torsionSprings) fs.torsionSprings.push_back(*study.loads.findTorsionSpring(n));
-    fs.modelOverrides.insert(fs.modelOverrides.end(), overrides.begin(), overrides.end());
+    fs.modelChanges.removedBundles.insert(fs.modelChanges.removedBundles.end(), changes.removedBundles.begin(),
+                                          changes.removedBundles.end());
+    fs.modelChanges.overrides.insert(fs.modelChanges.overrides.end(), changes.overrides.begin(),
+                                     changes.overrides.end());
 
     LoadingConditionResult r;
     r.condition = name;
+    r.modelChanges = fs.modelChanges;
     std::vector<LoadingSample> samples;
     int windows = 0;
     r.run = runKneeFlexionStudy(fs, stop,

@@ -3,8 +3,11 @@
 #include "kneesim/InputError.h"
 #include "kneesim/ModelFile.h"
 
+#include "ModelChangesJson.h"
+
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 
 namespace kneesim {
 
@@ -61,6 +64,51 @@ void applyModelOverrides(ModelSpec& spec, const std::vector<ModelOverride>& over
         }
         setLigamentParameter(spec, o.bundle, o.field, v, origin + ": " + o.text);
     }
+}
+
+std::vector<std::string> ModelChanges::notes() const {
+    std::vector<std::string> n;
+    for (const std::string& b : removedBundles) n.push_back("removed " + b);
+    for (const ModelOverride& o : overrides) n.push_back("set " + o.text);
+    return n;
+}
+
+std::vector<std::string> ModelChanges::arguments() const {
+    std::vector<std::string> a;
+    for (const std::string& b : removedBundles) a.insert(a.end(), {"--remove", b});
+    for (const ModelOverride& o : overrides) a.insert(a.end(), {"--set", o.text});
+    return a;
+}
+
+ModelChanges parseModelChanges(const std::vector<std::string>& sets, const std::vector<std::string>& removes,
+                               const std::string& setOrigin, const std::string& removeOrigin) {
+    ModelChanges c;
+    for (const std::string& b : removes) {
+        if (b.empty()) throw InputError(removeOrigin, "", "a bundle name is empty (expected e.g. aACL,pACL)");
+        c.removedBundles.push_back(b);
+    }
+    for (const std::string& s : sets) c.overrides.push_back(parseModelOverride(s, setOrigin));
+    return c;
+}
+
+void applyModelChanges(ModelSpec& spec, const ModelChanges& changes, const std::string& origin) {
+    for (const std::string& b : changes.removedBundles) removeLigament(spec, b, origin);
+    applyModelOverrides(spec, changes.overrides, origin);
+}
+
+ModelChanges readRecordedModelChanges(const std::string& summaryJsonPath) {
+    std::ifstream in(summaryJsonPath);
+    if (!in) throw InputError(summaryJsonPath, "", "cannot be read");
+    const nlohmann::json js = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (js.is_discarded() || !js.is_object()) throw InputError(summaryJsonPath, "", "not a JSON object");
+    return detail::modelChangesFromJson(js, summaryJsonPath);
+}
+
+ModelSpec loadChangedModel(const std::string& file, const std::shared_ptr<const ModelSpec>& inMemory,
+                           const ModelChanges& changes, const std::string& origin) {
+    ModelSpec spec = inMemory ? *inMemory : loadModelSpec(file);
+    applyModelChanges(spec, changes, origin);
+    return spec;
 }
 
 }  // namespace kneesim

@@ -1,5 +1,6 @@
 #include "kneesim/PressureMaps.h"
 
+#include "ModelChangesJson.h"
 #include "ReportFormat.h"
 
 #include "kneesim/InputError.h"
@@ -276,7 +277,8 @@ std::vector<PressureMapRecord> writePressureMapsForResults(const std::string& re
     if (!fs::exists(modelFile)) throw InputError(summaryPath, "model", "unknown model: no file " + modelFile);
     const StoTable states = readStoFile(statesPath);
     for (double t : times_s) checkCovered(states, statesPath, t, "--times");  // before the model is built
-    KneeModel model(loadModelSpec(modelFile));
+    KneeModel model(loadChangedModel(modelFile, nullptr, detail::modelChangesFromJson(js, summaryPath),
+                                     summaryPath + ": model_changes"));
     StatesReplay replay(model, states, statesPath);
     std::vector<PressureMapInstant> instants;
     for (double t : times_s) instants.push_back({timeLabel(t), "requested", t});

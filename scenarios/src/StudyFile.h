@@ -2,7 +2,7 @@
 // Private helper of the study readers: a parsed study TOML file with located
 // errors (file, line, key: knee_plugin's TomlFields.h FieldTable), the few
 // typed fields the study files need beyond it, and paths relative to the file.
-#include "TomlFields.h"
+#include "kneesim/detail/TomlFields.h"
 
 #include <filesystem>
 #include <memory>

@@ -40,6 +40,7 @@
 #include "kneesim/BodyWeight.h"
 #include "kneesim/CentreOfPressurePath.h"
 #include "kneesim/FiniteHelicalAxis.h"
+#include "kneesim/ModelOverride.h"
 #include "kneesim/OnOffIntervals.h"
 #include "kneesim/PhaseValues.h"
 
@@ -123,6 +124,7 @@ struct GaitCoordinateTracking {
 
 struct GaitKneeAnalysis {
     std::string knee, modelFile, folder;
+    ModelChanges modelChanges;                          ///< recorded in the knee's summary.json, applied to modelFile
     std::vector<double> time_s, percent;                ///< analysed samples (inside the cycle)
     double toeOff_percent = 0;                          ///< the cycle's toe-off (the "stance" window ends there)
     std::map<std::string, std::vector<double>> series;  ///< name -> values at the samples (units below)

@@ -26,6 +26,7 @@
 #include "kneesim/ExternalLoadsFile.h"
 #include "kneesim/GaitCycle.h"
 #include "kneesim/GaitTask.h"
+#include "kneesim/ModelOverride.h"
 #include "kneesim/MuscleCmc.h"
 #include "kneesim/StudyRun.h"
 #include "kneesim/TrialMapping.h"
@@ -41,11 +42,17 @@ namespace kneesim {
 struct GaitKnee {
     std::string name;       ///< e.g. "intact" (names its result folder)
     std::string modelFile;  ///< lower-limb model file
-    std::string capacity;   ///< "constrained", "coupled" or "plain"
+    /// When set, the model run instead of reading modelFile (a ModelSpec built
+    /// or edited in memory, e.g. from Python); modelFile still names it.
+    std::shared_ptr<const ModelSpec> model;
+    std::string capacity;  ///< "constrained", "coupled" or "plain"
 };
 
 struct GaitStudy {
     std::string studyFile;
+    /// Applied to every knee's model before it is built (--remove, --set:
+    /// ModelOverride.h) and recorded in each knee's summary.json.
+    ModelChanges modelChanges;
     /// The comparison of the knees (GaitReport.h): its report file.
     std::string reportFile;
     // [trial]

@@ -49,9 +49,12 @@ struct KneeFlexionStudy {
     /// added to the model as force elements; their bodies must be the model's.
     std::vector<NamedLinearLoad> linearLoads;
     std::vector<NamedTorsionSpring> torsionSprings;
-    /// Ligament changes applied to the model file's data before the model is
-    /// built (ModelOverride.h), e.g. a sweep case's perturbation.
-    std::vector<ModelOverride> modelOverrides;
+    /// When set, the model run instead of reading modelFile (a ModelSpec built
+    /// or edited in memory, e.g. from Python); modelFile still names it.
+    std::shared_ptr<const ModelSpec> model;
+    /// Ligament changes applied to the model's data before it is built
+    /// (--remove, --set: ModelOverride.h), e.g. a sweep case's perturbation.
+    ModelChanges modelChanges;
 };
 
 /// models/studies/knee_flexion.toml of the built-in models.

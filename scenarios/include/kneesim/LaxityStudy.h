@@ -7,25 +7,16 @@
 // run, on which model, with which bundles removed or changed.
 #include "kneesim/LaxityProtocol.h"
 #include "kneesim/LaxityReport.h"
+#include "kneesim/ModelOverride.h"
 #include "kneesim/StudyRun.h"
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace kneesim {
-
-/// One `--set BUNDLE.FIELD=VALUE` change (ModelFile.h setLigamentParameter).
-struct LigamentChange {
-    std::string bundle, field;
-    double value = 0;
-    std::string text;  ///< as given, for the notes
-};
-
-/// Parse "BUNDLE.FIELD=VALUE"; InputError naming `origin` unless VALUE is a
-/// finite number and both names are non-empty.
-LigamentChange parseLigamentChange(const std::string& text, const std::string& origin);
 
 struct LaxityStudy {
     std::string studyFile;  ///< where this came from (for messages and the summary)
@@ -38,9 +29,12 @@ struct LaxityStudy {
     std::map<LaxityTest, std::vector<double>> angles_deg;  ///< per load test
     LaxityConditions conditions;
     LaxityOptions options;
-    /// Beyond the conditions: bundles removed (e.g. aACL, pACL) and changed.
-    std::vector<std::string> removeBundles;
-    std::vector<LigamentChange> ligamentChanges;
+    /// When set, the knee model run instead of reading modelFile (a ModelSpec
+    /// built or edited in memory, e.g. from Python); modelFile still names it.
+    std::shared_ptr<const ModelSpec> model;
+    /// Beyond the conditions: bundles removed (e.g. aACL, pACL) and changed
+    /// (--remove, --set: ModelOverride.h).
+    ModelChanges modelChanges;
 };
 
 /// models/studies/laxity.toml of the built-in models (defaultModelDirectory()).

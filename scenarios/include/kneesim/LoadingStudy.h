@@ -90,6 +90,7 @@ LoadingStudy loadLoadingStudy(const std::string& path);
 
 struct LoadingConditionResult {
     std::string condition;
+    ModelChanges modelChanges;  ///< the changes the model was run with (the study's and the caller's)
     KneeFlexionResult run;
     LoadingAnalysis analysis;  ///< empty when the run did not reach the analysed span
     std::vector<std::string> analysisWarnings;
@@ -100,12 +101,11 @@ struct LoadingConditionResult {
 };
 
 /// Run one condition (CMC over flexion.duration_s with the condition's loads and
-/// `overrides` applied to the model), sampling every window, then analyse it.
+/// the model `changes` added to the study's), sampling every window, then analyse it.
 /// InputError for bad input before any window; a CMC failure is recorded in
 /// run.outcome. `progress` as KneeFlexionStudy's (every 10 windows).
 LoadingConditionResult runLoadingCondition(
-    const LoadingStudy& study, const std::string& condition, const std::vector<ModelOverride>& overrides = {},
-    StopToken stop = {},
+    const LoadingStudy& study, const std::string& condition, const ModelChanges& changes = {}, StopToken stop = {},
     const std::function<void(const SimTK::State&, const MuscleCmcWindow&, double wall_s)>& progress = {},
     const FrameObserver& frame = {});
 

@@ -1,6 +1,8 @@
 #pragma once
-// Private helper: typed, located access to TOML fields, so every error names
-// the file, line and field path and what was expected. Not installed.
+// Typed, located access to TOML fields, so every error names the file, line
+// and field path and what was expected. Shared by the readers of model files
+// (knee_plugin) and of study files (scenarios) through the build-only target
+// knee_plugin_toml_fields; not installed, not part of any public interface.
 #include "kneesim/InputError.h"
 
 #include <SimTKcommon.h>

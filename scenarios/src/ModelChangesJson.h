@@ -1,0 +1,44 @@
+#pragma once
+// Private helper of the studies' writers and readers: ModelChanges as the
+// "model_changes" entry of a summary.json, {"remove": [names], "set": [texts]}.
+#include "kneesim/InputError.h"
+#include "kneesim/ModelOverride.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace kneesim::detail {
+
+inline nlohmann::json modelChangesJson(const ModelChanges& c) {
+    nlohmann::json j;
+    j["remove"] = c.removedBundles;
+    std::vector<std::string> sets;
+    for (const ModelOverride& o : c.overrides) sets.push_back(o.text);
+    j["set"] = sets;
+    return j;
+}
+
+/// The summary's "model_changes" (none when absent); InputError naming `file`.
+inline ModelChanges modelChangesFromJson(const nlohmann::json& summary, const std::string& file) {
+    if (!summary.contains("model_changes")) return {};
+    const nlohmann::json& j = summary["model_changes"];
+    auto names = [&](const char* key) {
+        std::vector<std::string> out;
+        if (!j.is_object() || !j.contains(key)) return out;
+        if (!j[key].is_array())
+            throw InputError(file, std::string("model_changes.") + key, "expected a list of strings");
+        for (const nlohmann::json& x : j[key]) {
+            if (!x.is_string())
+                throw InputError(file, std::string("model_changes.") + key, "expected a list of strings");
+            out.push_back(x.get<std::string>());
+        }
+        return out;
+    };
+    if (!j.is_object()) throw InputError(file, "model_changes", "expected {\"remove\": [...], \"set\": [...]}");
+    return parseModelChanges(names("set"), names("remove"), file + ": model_changes.set",
+                             file + ": model_changes.remove");
+}
+
+}  // namespace kneesim::detail
