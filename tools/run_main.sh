@@ -10,7 +10,7 @@
 # summary.json and summary.md. $KNEESIM_OUT changes the results root.
 #   tools/run_main.sh [--no-sensitivity] [kneesim-cmc arguments, e.g. --duration 2]
 # The sweep is ~130 CPU-s: measured 2.0-4.0 min with 2 workers on this
-# project's shared 2-core machine (README.md, "Speed"); --no-sensitivity skips
+# project's shared 2-core machine (docs/results/loading_sensitivity.md); --no-sensitivity skips
 # it (--sensitivity, its former switch, is still accepted).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
