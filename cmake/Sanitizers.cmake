@@ -1,4 +1,4 @@
-# Sanitizer and fuzzing builds (README "Tests"; tools/run_tests.sh runs both).
+# Sanitizer and fuzzing builds (docs/usage/testing.md; tools/run_tests.sh runs both).
 #
 # KNEESIM_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer for every
 # target of this project (libraries, programs, tests). Meant for clang 14 in a

@@ -4,7 +4,7 @@
 // kneesim-loading runs it (every window sampled for the analysis, the
 // recorder on). The time is the run's own wall time from the first window on
 // (model building and the static start are excluded, as in the program's
-// report); counters: wall-s per simulated s (issue 11 item 6: at most 1) and
+// report); counters: wall-s per simulated s (the loading study's speed target: at most 1) and
 // where the CPU time went (MuscleCmcStats, per simulated s).
 //   kneesim_bench --benchmark_filter=LoadingRun
 // The first 0.2 s start at full extension from the static solution: a little

@@ -9,7 +9,7 @@
 //   the quadriceps capacities are only 0.50-0.76 of its values: its secondary
 //   coordinates move with flexion (d x / d flexion != 0), which changes the
 //   effective moment arm and inertia. (0.69-0.78 before the femur mesh moved
-//   9 mm posterior for the laxity suite, issue 3: the intact knee's passive
+//   9 mm posterior for the laxity suite: the intact knee's passive
 //   envelope now drops the tibia ~9 mm and rotates it ~25 deg internally over
 //   0-45 deg as the PCL tightens; the bound below went from 0.6 to 0.45.)
 // - Mode::KneeCoupled ties the secondaries and the patella to flexion by that

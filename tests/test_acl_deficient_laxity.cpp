@@ -1,5 +1,5 @@
 // The ACL-deficient knee's anterior laxity against a cadaver sectioning study
-// (issue 12: is the ACL-deficient tibia's anterior position in gait its laxity?).
+// (is the ACL-deficient tibia's anterior position in gait its laxity?).
 // Published: Knee Surg Sports Traumatol Arthrosc 2020;28(4):1159-1168,
 // doi:10.1007/s00167-019-05839-y, Table 1 (PMC7148266): anterior translation
 // under a 90 N anterior force, n = 12, mean +- SD (mm), intact and "ACL cut".
@@ -8,7 +8,7 @@
 // within the study's ACL-cut mean +- 2 SD (the spread of its 12 knees) at each
 // of its angles the suite can run, and the increase over this model's intact
 // knee within the study's increase +- 2 SD of the ACL-cut knees. Measured here
-// (models/lower_limb/README.md, "ACL-deficient knee in gait"): 9.0 / 8.6 / 11.5 /
+// (docs/results/laxity.md, "ACL-deficient knee"): 9.0 / 8.6 / 11.5 /
 // 13.6 / 13.4 / 6.8 mm at 0 / 10 / 20 / 30 / 40 / 60 deg, inside 1 SD except at
 // 10 deg (1.8 SD stiffer than the study).
 #include "kneesim/LaxityProtocol.h"

@@ -400,7 +400,7 @@ TEST(CartilageContact, BvhAndPlainLoopIdenticalOnRealMesh) {
     EXPECT_GE(contactsSeen, 8);  // both plateaus loaded in (nearly) every pose
 }
 
-// Continuity in q (issue 10 item 6): one triangle stepped through the plane and
+// Continuity in q: one triangle stepped through the plane and
 // then slid across the rectangle's edge in 0.1 um steps. Expected values by hand
 // from the depth law and the taper (CartilageContact.h): with onset depth delta,
 // F = k d^2 / (2 delta) below delta and k (d - delta / 2) beyond; with delta = 0

@@ -213,7 +213,7 @@ TEST(CmcKneeFlexion, NoAntagonistPairCoContractsUnderGravityAlone) {
     // soleus 0.19, from excitations ringing window to window (cmc/README.md).
     const TaskRun& r = constrainedCycle();
     ASSERT_TRUE(r.failure.empty()) << r.failure;
-    // Measured with the issue-10 knee: 614 N, 0.010 (4 s run, kneesim-cmc);
+    // Measured with the revision-3 knee: 614 N, 0.010 (4 s run, kneesim-cmc);
     // 854 N, 0.016 before the patellar tendon and mesh revisions 3.
     EXPECT_LT(r.maxTotalContact_N, 1000.0);
     EXPECT_LT(r.meanTibialisAnteriorActivation, 0.1);
@@ -238,7 +238,7 @@ TEST(CmcKneeFlexion, ThePatellarTendonForceBalancesTheQuadricepsAlongThePatellas
     // revision-3 tendon (48.7 mm, PATELLAR_PATH.md). Published ratios fall with flexion and exceed 1 only near
     // extension (Buff, Jones and Hungerford 1988, J Biomech 21:17: F_t/F_q = 1.16
     // at 10 deg, 0.65 at 70 deg): the path's lever is the patellar data's
-    // question (issue 10, item 1), not asserted here.
+    // question (the patellar tendon's revision 3), not asserted here.
     const TaskRun& r = constrainedCycle();
     ASSERT_TRUE(r.failure.empty()) << r.failure;
     ASSERT_EQ(r.patella.size(), std::size(kPatellaInstants_s));

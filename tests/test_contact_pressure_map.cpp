@@ -1,5 +1,5 @@
-// Tests of the contact pressure map (ContactPressureMap.h, PressureMaps.h;
-// issue 13 item 2) as physics: a flat patch pressed a known depth into a plane
+// Tests of the contact pressure map (ContactPressureMap.h, PressureMaps.h)
+// as physics: a flat patch pressed a known depth into a plane
 // has the uniform pressure of the seed's Eq 4, p = E (1 - nu) d / ((1 + nu)
 // (1 - 2 nu) h), written out here; on a curved, tilted contact with edge taper
 // and onset the map integrates (sum of pressure x area, and its first moment)

@@ -1,5 +1,5 @@
 // CMC's linearized prediction of the knee's acceleration under the measured
-// GRF (issue 12). Each window asks its muscles for the forces at t + T that,
+// GRF. Each window asks its muscles for the forces at t + T that,
 // by the window's linearization (baseline udot0 + capacities x forces), give
 // Eq 17's desired accelerations; the forces are delivered (tests/diagnostics/
 // gait_force_delivery: within 7-83 N), so at the window's end the acceleration

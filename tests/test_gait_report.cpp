@@ -469,7 +469,7 @@ TEST(GaitReport, ComparisonOfTwoKneesWithOneNotRun) {
     EXPECT_EQ(phases.numRows(), 7);
 }
 
-// Pressure maps (issue 13 item 2): with [[pressure_map]] windows each knee with
+// Pressure maps: with [[pressure_map]] windows each knee with
 // a contact gets the map at the row of peak total contact force within each
 // window. knee_ty presses the knee together by 2 mm at one row in load
 // acceptance (t = 0.28 s, 8 % of the cycle) and one in terminal stance (0.68 s,

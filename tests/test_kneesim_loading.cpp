@@ -106,7 +106,7 @@ TEST(KneesimLoading, AShortConditionWritesItsTablesAnalysisAndSpeed) {
     EXPECT_NEAR(s["simulated_s"].get<double>(), 0.4, 1e-6);
     EXPECT_GT(s["extended"]["samples"].get<int>(), 0);
     EXPECT_TRUE(s["wall_s_per_simulated_s"].is_number());
-    // Pressure maps (issue 13 item 2) at peak flexion and peak total contact
+    // Pressure maps at peak flexion and peak total contact
     // force: at the states.sto row of largest knee_flexion, and carrying the
     // force contact.sto recorded there (the recorder's own evaluation during
     // the run; the map re-poses from states.sto's 10 digits, hence 1e-6).

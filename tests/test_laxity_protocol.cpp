@@ -126,7 +126,7 @@ TEST(LaxityProtocol, EveryPeakIsInItsLiteratureBandOrAKnownDeviation) {
                 knownOutsideToml(checks).c_str());
 }
 
-// Coupled rotation (issue 10 item 4): with the study's point of application
+// Coupled rotation: with the study's point of application
 // (the seed's Figure 19 offset), an anterior force brings internal rotation at
 // every AP angle, the sign of the literature, whatever its size.
 TEST(LaxityProtocol, AnAnteriorForceBringsCoupledInternalRotationAtEveryAngle) {
@@ -193,8 +193,8 @@ TEST(LaxityProtocol, RemovingTheAclLeavesPosteriorLaxityUnchangedAtEveryAngle) {
 // Table 6: the ACL is the primary anterior restraint (literature: both bundles
 // in extension, the anteromedial one in flexion), the PCL the primary posterior
 // restraint at flexed angles (the seed's model: aPCL recruited with flexion;
-// Chapter 4: "The PCL became taut at about 30 deg of knee flexion"). Issue 3
-// asks for ACL at 15-30 deg and PCL at 60 and 75 deg; the ACL is checked at all
+// Chapter 4: "The PCL became taut at about 30 deg of knee flexion"). The project's
+// target asks for ACL at 15-30 deg and PCL at 60 and 75 deg; the ACL is checked at all
 // of the seed's AP angles and the PCL from 30 deg on (at 0-15 deg the seed's own
 // model had the collateral/posterolateral structures first).
 TEST(LaxityProtocol, CruciatesArePrimaryAnteroposteriorRestraints) {
@@ -278,7 +278,7 @@ TEST(LaxityProtocol, ResultsDoNotDependOnSolverSettings) {
 
 // Plausibility against the literature the seed compares with (Figure 25: Markolf
 // 1976 and 1981, Coobs 2007 and 2010, Griffith 2009, Tsai 2010, Anderson 2010,
-// 5 N m about the tibial axis): issue 3 reads that band as roughly 10-25 deg of
+// 5 N m about the tibial axis): the project reads that band as roughly 10-25 deg of
 // rotation each way at 15-60 deg of flexion, and the seed calls its own model
 // "slightly lax in axial rotation", partly from the missing menisci (removing
 // them adds 2.4-4.6 deg, Markolf 1981, seed Chapter 3 Discussion). The figure's

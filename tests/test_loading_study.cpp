@@ -82,7 +82,7 @@ TEST(LoadingStudy, TheDefaultStudyIsTheSeedsTwoConditionsAndNineteenBundles) {
     EXPECT_EQ(listed, model);
     EXPECT_EQ(st.reference.at("anterior_tibia_flexed").first, "2.2");
     EXPECT_EQ(st.reference.at("anterior_tibia_flexed").second, "3.5");
-    // The findings' thresholds (issue 11 item 5; Figure 34's "slightly").
+    // The findings' thresholds (Figure 34's "slightly").
     EXPECT_EQ(st.findings.anteriorTibiaFlexed_mm[0], 1.0);
     EXPECT_EQ(st.findings.anteriorTibiaFlexed_mm[1], 5.0);
     EXPECT_EQ(st.findings.superiorPatellaFlexedAbove_mm, 0.0);

@@ -279,7 +279,7 @@ for key, sw in wraps_seed.items():
         continue
     nm = s["name"]
     if key == "Gastrocnemius":
-        # Documented change (lower_limb.toml, issue 10): Table 23's ellipsoid
+        # Documented change (lower_limb.toml): Table 23's ellipsoid
         # becomes a cylinder along its long axis, in its frame, with its
         # superior-inferior semi-axis as the radius, wrapped posteriorly.
         check(sw["kind"] == "Ellipsoid" and s["kind"] == "Cylinder" and s["body"] == sw["body"],
@@ -312,8 +312,8 @@ def snake(label):
 check(names == [snake(r["label"]) for r in table25], "muscle names are Table 25's, snake_case, in table order")
 by_name = {m["name"]: m for m in muscles}
 vastii = {"vastus_intermedius", "vastus_lateralis", "vastus_medialis"}
-# Via points added to Table 25's paths to meet published moment arms (issue 10;
-# the reasons are next to the data in lower_limb.toml): muscle -> (index, point).
+# Via points added to Table 25's paths to meet published moment arms (the
+# reasons are next to the data in lower_limb.toml): muscle -> (index, point).
 added_via_points = {"tensor_fascia_latae": (2, ("femur", [0.005, -0.38, 0.045]))}
 for r in table25:
     nm = snake(r["label"])

@@ -1,5 +1,5 @@
 // Knee and ankle moment arms of every muscle of the lower-limb model that
-// crosses the knee or the ankle, each against a published band (issue 10).
+// crosses the knee or the ankle, each against a published band.
 //
 // Moment arm by tendon excursion (the seed's Eq 2, r = -dL/dtheta; Spoor et
 // al. 1990 and Buford et al. 1997 measured it the same way on cadavers):

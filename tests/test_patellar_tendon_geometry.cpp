@@ -3,7 +3,7 @@
 // in the seed's patella frame (models/knee/PATELLAR_PATH.md, "Table 2 / Table 4
 // conflict"), the patella's height (Insall-Salvati ratio), and the sagittal
 // tendon angle along the passive flexion path against published measurements
-// (issue 10 item 1).
+// (the tendon's revision 3, models/knee/PATELLAR_PATH.md).
 #include "kneesim/KneeModel.h"
 #include "kneesim/LaxityProtocol.h"
 #include "kneesim/LaxityStudy.h"
@@ -108,7 +108,7 @@ TEST(PatellarTendonGeometry, AngleTurnsWithTheTibiaAboutTheTendonsTibialEnd) {
 }
 
 // Table 4 (seed Chapter 3): reference (= full-extension) lengths of the three
-// tendon bundles 48, 52 and 51 mm. Within 10 % (issue 10). As Table 2 prints the
+// tendon bundles 48, 52 and 51 mm. Within 10 %. As Table 2 prints the
 // patellar points (in the source model's apex frame), they were 97.7, 102.3 and
 // 101.4 mm: the patella and the tendon in series.
 TEST(PatellarTendon, BundleLengthsAtExtensionMatchTable4) {
@@ -184,8 +184,8 @@ TEST(PatellarTendon, SagittalAngleAlongThePassivePathIsInThePublishedBandTo45Deg
     expectSagittalAngleInBand(45);
 }
 
-// The same to 90 deg (every 15 deg). Before femur mesh revision 3 (issue 10
-// item 3) the tibia rotated 32-37 deg internally by 60-90 deg, which turned the
+// The same to 90 deg (every 15 deg). Before femur mesh revision 3
+// the tibia rotated 32-37 deg internally by 60-90 deg, which turned the
 // tendon out of the tibia's sagittal plane (-4, -10, -10 deg at 60, 75, 90 deg);
 // with the revision-3 knee's 19-22 deg it is in band.
 TEST(PatellarTendon, SagittalAngleAlongThePassivePathIsInThePublishedBandTo90Deg) {

@@ -1,8 +1,8 @@
 // The patellar tendon moment arm of the unloaded knee (seed Eq 8: the distance
 // from the tendon's line of action to the tibiofemoral FHA of a 5 deg step)
 // along the quasi-static passive flexion path, against published measurements
-// made the same way (issue 11 item 5; the decomposition is in
-// docs/loading_anterior_shift.md, "The extensor lever").
+// made the same way (the decomposition is in
+// docs/investigations/loading_anterior_shift.md, "The extensor lever").
 //
 // Sources, all with the arm about a helical (screw) axis of the tibia in the femur:
 //   - Krevolin, Pandy & Pearce 2004 (J Biomech 37:785, six cadaver knees, the

@@ -1,5 +1,5 @@
 // Tests of the quasi-static passive flexion path and of the roughness measure it
-// is judged by (issue 10 item 6: no sample-to-sample wiggle above 0.05 mm /
+// is judged by (the target: no sample-to-sample wiggle above 0.05 mm /
 // 0.05 deg in the secondary kinematics sampled every 0.5 deg from 0 to 90 deg).
 #include "kneesim/CartilageContact.h"
 #include "kneesim/InputError.h"
@@ -112,8 +112,7 @@ TEST(QuasiStaticPassiveFlexion, SecondaryKinematicsSmoothEveryHalfDegreeTo90) {
 }
 
 // Tibial internal rotation along the passive path, relative to full extension,
-// at every 10 deg from 10 to 90 deg, against two cadaver passive-flexion studies
-// (issue 10 item 3):
+// at every 10 deg from 10 to 90 deg, against two cadaver passive-flexion studies:
 //  - Wilson, Feikes, Zavatsky & O'Connor 2000 (J Biomech 33:465), 15 knees:
 //    every specimen rotated internally as it was flexed: rotation > 0;
 //  - Most, Axe & Li 2004 (J Biomech 37:1743), 6 knees: at 90 deg 13.8 +/- 10.2
@@ -141,7 +140,7 @@ TEST(QuasiStaticPassiveFlexion, InternalRotationWithinCadaverBandsEvery10Deg) {
 
 // Medial-lateral translation of the centre of the tibial plateau (midway between
 // the two plateau rectangles' centres), in the femur frame, relative to full
-// extension (issue 10 item 6: the tibia origin used to drift 14 mm medially):
+// extension (the tibia origin used to drift 14 mm medially):
 //  - Belvedere, Leardini et al. 2011 (J Biomech 44:877), 22 knees in passive
 //    motion: in the femoral frame the centre of the tibial plateau moved
 //    4.8 +/- 2.8 mm medially over the flexion arc: no excursion beyond 7.6 mm
@@ -151,7 +150,7 @@ TEST(QuasiStaticPassiveFlexion, InternalRotationWithinCadaverBandsEvery10Deg) {
 // The point matters: the tibia origin (knee_tz_mm) lies 20 mm above and 11 mm in
 // front of the plateau centre, so internal rotation and adduction carry it
 // further. Before femur mesh revision 3 the origin moved 11.8 mm medially by 90
-// deg (issue 10's "13 mm") but the plateau centre only 3.6 mm; now 6.7 and 3.8 mm.
+// deg (the "13 mm" of the report that led to it) but the plateau centre only 3.6 mm; now 6.7 and 3.8 mm.
 TEST(QuasiStaticPassiveFlexion, MedialLateralTranslationWithinCadaverBandsEvery10Deg) {
     const PassiveFlexionResult& r = path0to90();
     ASSERT_TRUE(r.ok) << r.failure;

@@ -1,6 +1,6 @@
 // Tests of the loading diagnostic's force bookkeeping (tests/diagnostics/
-// ShankForceBalance.h), the basis of the issue-11 item-5 figures in
-// docs/loading_anterior_shift.md: on the first windows of the study's
+// ShankForceBalance.h), the basis of the anterior-shift figures in
+// docs/investigations/loading_anterior_shift.md: on the first windows of the study's
 // inertial condition,
 //  - Newton closes: the sources' forces on the shank and foot add up to their
 //    momentum rate (nothing is left unclassified or counted twice);

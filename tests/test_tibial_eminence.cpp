@@ -1,4 +1,4 @@
-// The tibial eminence (issue 12): two more bounded contact planes of the
+// The tibial eminence: two more bounded contact planes of the
 // elastic-foundation contact (seed Eq 4), the medial face of the medial tibial
 // spine and the lateral face of the lateral spine, in the gait model
 // (models/lower_limb/lower_limb.toml; design and sources in
@@ -204,7 +204,7 @@ TEST(TibialEminence, RestrainsAMedialTibiaBeyondTheClearance) {
         // A restraint, not a touch: 3 mm beyond the clearance its lateral push
         // exceeds the plateau ridge's largest lateral push on the femur measured
         // in the failing ACL-deficient gait, (6.6 - 1.6) kN sin 2 deg = 175 N
-        // (models/lower_limb/README.md).
+        // (docs/investigations/acl_deficient_gait.md).
         EXPECT_GT(0.5 * last, 175.0);
     }
     // 25 deg (the slide's flexion in gait): the internally rotated neutral

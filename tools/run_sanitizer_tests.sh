@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build the project with clang 14, AddressSanitizer and UndefinedBehaviorSanitizer
 # (and the libFuzzer targets) in its own folder, then run the test suite under
-# them (cmake/Sanitizers.cmake; README "Tests"). Needs the packages of
+# them (cmake/Sanitizers.cmake; docs/usage/testing.md). Needs the packages of
 # tools/setup.sh (clang, libclang-rt-14-dev).
 #   KNEESIM_ASAN_BUILD_DIR  build folder (default: ./build-asan)
 #   KNEESIM_JOBS            parallel build jobs (default: number of cores)

@@ -20,10 +20,10 @@ packages=(build-essential cmake pkg-config git
           # the independent reference of the zero-lag filter test
           # (tests/compare_zero_lag_butterworth_scipy.py)
           python3-scipy
-          # issue 13: the Python bindings and their pytest suite
+          # the Python bindings and their pytest suite
           # (python3-dev: Python.h for the module, Development.Module in CMake)
           pybind11-dev python3-pybind11 python3-pytest python3-dev
-          # issue 13: the 3-D viewer's headless test (Simbody's visualizer
+          # the 3-D viewer's headless test (Simbody's visualizer
           # process, a virtual display, a screen grab and PNG conversion)
           xvfb x11-apps imagemagick
           # the sanitizer and fuzzer build (tools/run_sanitizer_tests.sh):

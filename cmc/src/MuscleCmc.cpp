@@ -220,8 +220,8 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     // t + T exactly once the time is moved there).
     // With a 6-dof knee, as MuscleCmcSettings::kneePose says: its free
     // coordinates (secondary tibiofemoral, patella) have no predicted pose that
-    // works over the whole cycle. Measured (cmc/README.md, "Linearization
-    // pose"): at their speeds the intact knee tracks 1.35 deg (start pose 2.82)
+    // works over the whole cycle. Measured (docs/investigations/
+    // cmc_linearization_pose.md): at their speeds the intact knee tracks 1.35 deg (start pose 2.82)
     // but with reserves RMS 15 / 22 N m (1.8 / 8.3) in pre-swing and swing,
     // where the unloaded knee's secondaries rattle and their speeds mispredict;
     // along the passive path 2.59 deg and reserves 11 / 11 N m (the loaded
@@ -263,7 +263,7 @@ const MuscleCmcWindow& MuscleCmc::solveWindow(SimTK::State& s) {
     // under the measured GRF the baseline is hundreds of rad/s^2 balanced by
     // the muscles, and the leg's motion over one window (a knee turning ~0.03
     // rad under a load whose point is fixed in the ground) changes it and the
-    // capacities by 5-10 % (issue 12; tests/diagnostics/
+    // capacities by 5-10 % (gait loading response; tests/diagnostics/
     // gait_acceleration_prediction). The muscles' fiber states stay the start's:
     // udot0 takes their forces out at that pose, whatever they are.
     // (A 6-dof knee: per kneePose, see poseAtEnd above.)

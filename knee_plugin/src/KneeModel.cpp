@@ -26,7 +26,7 @@ SimTK::Body::Rigid rigidBody(const BodySpec& b) {
     return SimTK::Body::Rigid(SimTK::MassProperties(b.mass_kg, b.massCenter_m, aboutOrigin));
 }
 
-// Issue 9: a mesh in millimetres read as metres is 1000 times too large, and
+// Why: a mesh in millimetres read as metres is 1000 times too large, and
 // ran "ok" with nonsense laxities. The plateau planes are the size of the
 // contact region by construction, so the cartilage mesh (in the mesh body's
 // frame, after scale and placement) must be of their size: its bounding-box

@@ -156,7 +156,7 @@ void readWrapSpheres(const FieldTable& top, ModelSpec& spec) {
     }
 }
 
-// Issue 8: the seed's eps1 is half of OpenSim's Blankevoort1991Ligament
+// Why: the seed's eps1 is half of OpenSim's Blankevoort1991Ligament
 // transition_strain (the end of the toe region, eps_t = 2 eps1). A key of that
 // name would mean one thing here and the other there, so it is refused and the
 // toe region is given as toe_region_strain = eps_t, OpenSim's value as is.

@@ -1,7 +1,7 @@
 #pragma once
 // Validators for numeric command-line options. CLI11's own CLI::Range compares
 // `value < min || value > max`, which is false for NaN, so `--duration nan`
-// passed it (issue 9 item 2). These accept only a finite number written in
+// passed it. These accept only a finite number written in
 // full (no trailing characters) inside the bounds; the message names what was
 // expected, and CLI11 prefixes it with the option's name.
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// RunFolder: a program's results written as one transaction (issue 9 item 3).
+// RunFolder: a program's results written as one transaction.
 //
 // For a destination OUT (a results folder, or a single output file):
 //   - before any work the constructor checks that OUT's parent exists or can

@@ -226,7 +226,7 @@ LoadingComparison compareLoading(const LoadingStudy& study, const LoadingConditi
     row("internal_rotation_extended", "internal rotation, extended" + diff, "deg",
         C.extended.internalRotation_deg - A.extended.internalRotation_deg);
 
-    // The seed's findings (issue 11 item 5, Figure 34), with the study file's
+    // The seed's findings (Figure 34 and the chapter's text), with the study file's
     // thresholds ([findings]).
     const LoadingFindings& f = study.findings;
     const double ant = out.rows[0].kneesim, pat = out.rows[1].kneesim;

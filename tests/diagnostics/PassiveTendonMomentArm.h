@@ -1,7 +1,7 @@
 #pragma once
 // PassiveTendonMomentArm: the patellar tendon moment arm of the unloaded knee
 // along its quasi-static passive flexion path (a LaxityRig: the laxity study's
-// cadaver-like conditions), and the geometry that sets it (issue 11 item 5).
+// cadaver-like conditions), and the geometry that sets it (the loading study's anterior shift).
 //
 // At each requested flexion theta: the FHA (Spoor & Veldpaus 1980,
 // FiniteHelicalAxis.h) of the tibia in the femur from the equilibrium at

@@ -1,7 +1,7 @@
 #pragma once
 // ShankForceBalance: the forces on the shank and foot (the tibia and every body
 // outboard of it) by source, per State, in the tibia frame, for the loading
-// diagnostic (loading_shear_diagnostic.cpp; issue 11 item 5).
+// diagnostic (loading_shear_diagnostic.cpp).
 //
 // Sources: the study's loads and anything else unclassified ("load"), gravity,
 // the patellar tendon bundles ("pt"), the other ligament bundles

@@ -1,5 +1,5 @@
 // gait_acceleration_prediction: where does CMC's predicted knee acceleration
-// part from the delivered one (issue 12)? At every window of the gait study
+// part from the delivered one (gait loading response)? At every window of the gait study
 // (runGaitKnee, as kneesim-gait runs it) it splits the knee's acceleration
 // a = B + C F into the baseline B (everything but the muscles: gravity,
 // velocity terms, GRF, prescribed motions, the window's reserve) and the
@@ -30,7 +30,7 @@
 // the free knee coordinates in quasi-static equilibrium at that pose
 // (solveStaticEquilibrium; iterations, ms, residual) and Bc_eqOffset their
 // start plus the equilibrium's change. |Bc_s1 - Bc_candidate| says how well a
-// pose predicts the end's baseline (figures in cmc/README.md).
+// pose predicts the end's baseline (figures in docs/investigations/cmc_linearization_pose.md).
 // A diagnostic, not a study. Usage:
 //   gait_acceleration_prediction [STUDY] [KNEE] [CYCLE_FRACTION] [CAPACITY]
 // (CAPACITY replaces the knee's capacity mode: constrained, coupled, plain).

@@ -1,6 +1,6 @@
 // gait_cocontraction: what makes CMC's static optimization co-contract in the
-// intact knee's loading response (issue 12; findings in
-// docs/issue12_cocontraction.md)? Runs the kinematic and the intact knee of
+// intact knee's loading response (findings in
+// docs/investigations/gait_loading_response_cocontraction.md)? Runs the kinematic and the intact knee of
 // the gait study over the same windows and, at each window's start, rebuilds
 // the window's static optimization as MuscleCmc::solveWindow does (capacities
 // C, baseline udot0 without muscles and reserves, reserve capacities R, each

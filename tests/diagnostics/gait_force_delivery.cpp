@@ -1,5 +1,5 @@
 // gait_force_delivery: does each CMC window of the gait study deliver the
-// tendon forces its optimization asked for (issue 12: the knee's achieved
+// tendon forces its optimization asked for (the knee's achieved
 // acceleration in loading response is not the planned one)?
 //
 // Runs one knee of the gait study as kneesim-gait does (runGaitKnee) and, at

@@ -1,5 +1,5 @@
 // gait_inverse_dynamics: the net joint moments the gait study's inputs ask of
-// the model (issue 12: why CMC co-contracts in loading response).
+// the model (why CMC co-contracts in loading response).
 //
 // Along the trial's filtered, mapped kinematics (GaitStudy.h loadGaitTrial:
 // the tracked and prescribed coordinates' splines, value, speed and

@@ -1,5 +1,5 @@
 // gait_ml_balance: what pushes the tibia medially in the ACL-deficient gait
-// run (issue 12: the mediolateral slide at 1.38-1.41 s)?
+// run (the mediolateral slide at 1.38-1.41 s)?
 //
 // Runs one knee of the gait study as kneesim-gait does (runGaitKnee) and, at
 // every window's end, sums the forces on the shank and foot (the tibia and

@@ -1,5 +1,5 @@
 // loading_shear_diagnostic: where the anterior-posterior shear on the shank
-// comes from in each condition of a loading study (issue 11 item 5: why the
+// comes from in each condition of a loading study (why the
 // inertial-minus-elastic anterior tibia translation is what it is).
 //
 // Runs each condition of the study as kneesim-loading does (runKneeFlexionStudy
@@ -21,7 +21,7 @@
 //
 // A diagnostic, not a study: writes <condition>.csv and <condition>_modes.csv
 // per condition (loading_shear_summary.py prints the band means; figures in
-// docs/loading_anterior_shift.md). Usage: loading_shear_diagnostic OUT_DIR [STUDY_FILE] [DURATION_S]
+// docs/investigations/loading_anterior_shift.md). Usage: loading_shear_diagnostic OUT_DIR [STUDY_FILE] [DURATION_S]
 #include "ShankForceBalance.h"
 #include "kneesim/KneeFlexionStudy.h"
 #include "kneesim/LoadingStudy.h"

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Band means of loading_shear_diagnostic's CSVs (issue 11 item 5).
+"""Band means of loading_shear_diagnostic's CSVs (the loading study's anterior shift).
 
 usage: /usr/bin/python3 loading_shear_summary.py DIAG_DIR [BASELINE CONTRAST]
 

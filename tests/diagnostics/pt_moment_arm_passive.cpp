@@ -1,7 +1,7 @@
 // pt_moment_arm_passive: prints the patellar tendon moment arm of the unloaded
 // knee along its quasi-static passive flexion path every 15 deg, 0-90 deg, and
 // its decomposition (PassiveTendonMomentArm.h; figures in
-// docs/loading_anterior_shift.md, "The extensor lever").
+// docs/investigations/loading_anterior_shift.md, "The extensor lever").
 // Usage: pt_moment_arm_passive STUDY_FILE [POINT_X_M POINT_Y_M]
 // (the point, femur frame, e.g. the posterior-condyle centres' midpoint; its
 // arm is printed as arm_pt).

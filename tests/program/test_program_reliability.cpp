@@ -125,7 +125,7 @@ fs::path writeFixtures() {
         writeFile(f / "results_no_states" / "summary.json", "{\"model\": \"" + knee + "\"}\n");
     }
     // Loading studies (models/studies/loading.toml with absolute paths) whose
-    // loads file or sweep is broken in one place (issue 11 item 7).
+    // loads file or sweep is broken in one place.
     {
         const fs::path studies = fs::path(KNEESIM_SOURCE_DIR) / "models" / "studies";
         const std::string study =

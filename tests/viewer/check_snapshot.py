@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Headless check of the 3-D viewer (issue 13 item 1): under Xvfb, kneesim-view
+"""Headless check of the 3-D viewer: under Xvfb, kneesim-view
 draws one frame of a short CMC run's results folder and grabs the screen; the
 picture must not be blank, and the femoral cartilage (drawn magenta, a colour
 nothing else in the scene has: viewer/include/kneesim/KneeScene.h) must be

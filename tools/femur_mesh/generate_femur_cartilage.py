@@ -94,7 +94,7 @@ R_MED = np.array([0.034, 0.026, 0.033, 0.036, 0.026, 0.020, 0.019])
 R_LAT = np.array([0.040, 0.030, 0.040, 0.030, 0.024, 0.020, 0.019])
 # Distal-most point (phi = -90) of each side's base profile, L frame (revision 2).
 XD_MED, XD_LAT = 0.0050, 0.0020
-# Revision 3 (issue 10, passive rotation): the condyles (phi <= -75 deg) move in
+# Revision 3 (passive rotation): the condyles (phi <= -75 deg) move in
 # x by CONDYLE_DX, the medial 2 mm anterior, the lateral 4 mm posterior, blended
 # over -75 .. -25 deg into TROCHLEA_DX for the trochlea: the medial trochlea stays,
 # the lateral one moves 3 mm back so the lateral AP depth (Figure 6 item 1,
@@ -138,7 +138,7 @@ LAT_POST_SLOPE, LAT_SIDE_SLOPE = 7.0, 2.0    # deg: falls posteriorly / laterall
 MED_POST_SLOPE, MED_SIDE_SLOPE = 2.0, 2.0    # deg: falls posteriorly / medially
 
 # ------------------------------------------------------------- eminence ---
-# Tibial eminence (issue 12; not in the seed, see models/knee/EMINENCE.md): the
+# Tibial eminence (not in the seed, see models/knee/EMINENCE.md): the
 # medial face of the medial tibial spine and the lateral face of the lateral
 # spine, each one more bounded plane of the same elastic-foundation contact,
 # facing the inner (intercondylar) edge of its condyle. The femoral sheet has no
@@ -508,7 +508,7 @@ def write_plateaus(path, origins, frames, eminence):
             "",
         ]
     lines += [
-        "# Tibial eminence faces (issue 12; optional, not the seed's: models/knee/EMINENCE.md).",
+        "# Tibial eminence faces (optional, not the seed's: models/knee/EMINENCE.md).",
         "# Inclined %.0f deg to the transverse plane, facing the condyle's inner edge" % EMINENCE_FLANK_DEG,
         "# (edge_point_T: its lowest innermost triangle centroid at the design neutral),",
         "# which reaches the face after a %.0f mm tibial shift towards that side." % (1e3 * EMINENCE_CLEARANCE),

@@ -99,7 +99,7 @@ struct MuscleCmcSettings {
     /// and the pose is the one the window asks for at t + T (tracked
     /// coordinates q + qdot T + qddot* T^2 / 2, the others q + qdot T), not
     /// the start's: with a large external load the leg's motion over one window
-    /// changes the baseline by tens of rad/s^2 (issue 12). On a model with a
+    /// changes the baseline by tens of rad/s^2 (the gait study's GRF). On a model with a
     /// 6-dof knee, kneePose says what pose (default: the time only, the start's
     /// pose; cmc/README.md, "Linearization pose"). false (the seed's formulation): at t and the
     /// start's pose. With a ground reaction rising ~9 kN/s in loading

@@ -1,6 +1,6 @@
 #pragma once
 // GaitReport: the gait study's comparison across knee variants (seed Chapter 5,
-// issue 12 items 3-4), from result folders already written:
+// Figures 43-50), from result folders already written:
 //   OUT/gait_cycle.json   {"foot","heel_strike_s","toe_off_s","next_heel_strike_s","threshold_N","body_weight_N"}
 //   OUT/<knee>/           one knee's CMC tables (CmcRecorder.h)
 // and a report file (models/studies/gait_report.toml documents every key):

@@ -32,7 +32,7 @@ struct LoadingComparisonRow {
     double kneesim = 0;  ///< NaN when it could not be measured
 };
 
-/// A check of a seed finding (issue 11 item 5; Figure 34's timing).
+/// A check of a seed finding (the loading study's findings; Figure 34's timing).
 struct LoadingCheck {
     std::string finding;
     bool passed = false;

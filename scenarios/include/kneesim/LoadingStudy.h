@@ -40,8 +40,8 @@ struct LoadingSensitivity {
     double stiffnessFactor = 2;             ///< multiplies each bundle's stiffness
 };
 
-/// The thresholds the comparison checks the seed's findings against (issue 11
-/// item 5 and Figure 34; the study file's [findings], with the seed's wording).
+/// The thresholds the comparison checks the seed's findings against
+/// (Figure 34; the study file's [findings], with the seed's wording).
 struct LoadingFindings {
     /// Contrast minus baseline anterior tibia translation, flexed: within [lo, hi] (mm).
     double anteriorTibiaFlexed_mm[2] = {0, 0};

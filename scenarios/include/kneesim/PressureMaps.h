@@ -1,6 +1,6 @@
 #pragma once
 // PressureMaps: contact pressure maps (ContactPressureMap.h) at chosen
-// instants of a finished run (KneeSim::scenarios; issue 13 item 2):
+// instants of a finished run (KneeSim::scenarios):
 //   configuration (a model, its states.sto, the instants: given times or the
 //   peaks of the plateau forces / knee flexion) -> re-posed states ->
 //   ContactPressureMap per instant -> writers, into one folder:

@@ -1,5 +1,5 @@
 #pragma once
-// Passive flexion as a quasi-static path (issue 10 item 6): at each flexion
+// Passive flexion as a quasi-static path: at each flexion
 // angle from 0 to LaxityOptions::passiveMaxFlexion_deg in steps of
 // passiveStep_deg (and the maximum itself when it is off that grid), the
 // zero-load equilibrium of every free coordinate (the five secondary
