@@ -53,6 +53,11 @@ foreach(py ${PY_TESTS})
     "KNEESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNEESIM_REFERENCE_DIR=${KNEESIM_REFERENCE_DIR};KNEESIM_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endforeach()
 
+# No issue numbers or branch names in the tracked files (CONTRIBUTING.md, "Documents").
+add_test(NAME data.repository_text
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_repository_text.py ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 if(KNEESIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
@@ -124,7 +129,7 @@ target_link_libraries(gait_acceleration_prediction PRIVATE KneeSim::scenarios)
 add_executable(gait_cocontraction diagnostics/gait_cocontraction.cpp)
 target_link_libraries(gait_cocontraction PRIVATE KneeSim::scenarios)
 
-# The 3-D viewer headless (issue 13 item 1): Xvfb on a free display, a short CMC
+# The 3-D viewer headless: Xvfb on a free display, a short CMC
 # run, kneesim-view --snapshot, the picture checked (tests/viewer/check_snapshot.py).
 # SKIP (77) when Xvfb, xwd or convert is missing.
 add_test(NAME viewer.snapshot
