@@ -1,15 +1,30 @@
-# scenarios: the studies and the programs that run them.
-#  - KneeSim::scenarios (src/, include/kneesim/): every chapter's study as
-#    configuration -> run() -> result -> writers (LaxityStudy.h,
-#    KneeFlexionStudy.h); installed and exported.
-#  - scenarios_program (program/): what only programs do (child processes,
-#    plot scripts); static, linked into the executables and tests, not installed.
-#  - the executables (kneesim-*.cpp, one screen each): parse, run, write, report.
+# scenarios: the studies and the programs that run them, one folder per
+# responsibility (ARCHITECTURE.md):
+#  - core/: what every study shares: stop token and outcome (StudyRun.h), the
+#    one way to change a model (ModelOverride.h), the sweep runner, and the
+#    private readers and formatters of study files and reports (core/src);
+#  - laxity/ (Chapter 3), knee_flexion/ (Chapter 4: the CMC task, the loading
+#    study and its sweep), gait/ (Chapter 5 and its report), pressure_maps/
+#    (maps of a finished run, used by the loading and gait reports): each a
+#    configuration -> run() -> result -> writers;
+#  all of them one library, KneeSim::scenarios, installed and exported
+#  (headers as kneesim/<Name>.h);
+#  - programs/: the program layer (programs/program/: scenarios_program, what
+#    only programs do: child processes, plot scripts, results folders, signals;
+#    static, not installed) and the thin mains (programs/kneesim-*.cpp).
 find_package(CLI11 2 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
-file(GLOB STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-file(GLOB STUDY_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/kneesim/*.h)
+set(STUDY_PARTS core laxity knee_flexion gait pressure_maps)
+set(STUDY_SOURCES "")
+set(STUDY_HEADERS "")
+foreach(part ${STUDY_PARTS})
+  file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/src/*.cpp)
+  file(GLOB part_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/include/kneesim/*.h
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/${part}/src/*.h)
+  list(APPEND STUDY_SOURCES ${part_sources})
+  list(APPEND STUDY_HEADERS ${part_headers})
+endforeach()
 add_library(scenarios SHARED ${STUDY_SOURCES} ${STUDY_HEADERS})
 add_library(KneeSim::scenarios ALIAS scenarios)
 set_target_properties(scenarios PROPERTIES OUTPUT_NAME kneesim_scenarios EXPORT_NAME scenarios
@@ -18,9 +33,14 @@ set_target_properties(scenarios PROPERTIES OUTPUT_NAME kneesim_scenarios EXPORT_
 # the loading study calls analysis) beside itself, as cmc does; a consumer's
 # RUNPATH covers only its direct dependencies.
 set_target_properties(scenarios PROPERTIES INSTALL_RPATH "$ORIGIN")
-target_include_directories(scenarios PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+foreach(part ${STUDY_PARTS})
+  target_include_directories(scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${part}/include>)
+  install(DIRECTORY ${part}/include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+target_include_directories(scenarios PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The studies' private helpers (study-file reader, report formatting) live in
+# core/src and are shared by every part of this one library.
+target_include_directories(scenarios PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/src)
 # The located TOML field reader the model files use too (build-time only).
 target_link_libraries(scenarios PUBLIC knee_plugin cmc
   PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:knee_plugin_toml_fields>)
@@ -30,18 +50,17 @@ endif()
 install(TARGETS scenarios EXPORT KneeSimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-file(GLOB PROGRAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/program/*.cpp)
+file(GLOB PROGRAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/programs/program/*.cpp)
 add_library(scenarios_program STATIC ${PROGRAM_SOURCES})
-target_include_directories(scenarios_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "program/ChildProcess.h"
+target_include_directories(scenarios_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/programs)  # "program/ChildProcess.h"
 add_library(KneeSim::program ALIAS scenarios_program)
 target_link_libraries(scenarios_program PUBLIC scenarios viewer CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
-# Where the plotting scripts are in this source tree (program/PlotScripts.cpp).
-set_source_files_properties(program/PlotScripts.cpp PROPERTIES COMPILE_DEFINITIONS
+# Where the plotting scripts are in this source tree (programs/program/PlotScripts.cpp).
+set_source_files_properties(programs/program/PlotScripts.cpp PROPERTIES COMPILE_DEFINITIONS
   "KNEESIM_TOOLS_DIR=\"${PROJECT_SOURCE_DIR}/tools\"")
 
-file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kneesim-*.cpp)
+file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/programs/kneesim-*.cpp)
 foreach(src ${SCENARIO_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

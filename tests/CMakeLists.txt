@@ -88,7 +88,7 @@ target_link_libraries(zero_lag_butterworth_dump PRIVATE signal)
 add_test(NAME py.compare_zero_lag_butterworth_scipy
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/compare_zero_lag_butterworth_scipy.py
                  $<TARGET_FILE:zero_lag_butterworth_dump>)
-# The program layer (scenarios/program): unit tests of its parts and
+# The program layer (scenarios/programs/program): unit tests of its parts and
 # end-to-end runs of the built programs as child processes (RELIABILITY.md).
 # A binary of its own, so work on the program layer does not rebuild the suite.
 file(GLOB PROGRAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/program/*.cpp)

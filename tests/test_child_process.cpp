@@ -1,4 +1,4 @@
-// ChildProcess (scenarios/program): a child started from an argument vector gets
+// ChildProcess (scenarios/programs/program): a child started from an argument vector gets
 // every argument verbatim (no shell: spaces, quotes and $(...) are just
 // characters), and a failing child's stderr and exit code come back.
 #include "program/ChildProcess.h"

@@ -1,9 +1,7 @@
-// The 3-D viewer's scene and replay track (viewer/, KneeSim::viewer), without a
-// display: what KneeScene draws per frame is checked against the model's own
+// The 3-D viewer's scene (viewer/, KneeSim::viewer), without a display: what KneeScene draws per frame is checked against the model's own
 // readouts (the contact force arrow at the centre of pressure, 1 mm per 20 N;
 // a BodyLoad's arrow), the colour scales against the cartilage colour the
-// headless snapshot test looks for, and StateTrack against the coordinates it
-// sets (radians and degrees tables).
+// headless snapshot test looks for (the replay's states: test_states_replay.cpp).
 #include "kneesim/BodyLoad.h"
 #include "kneesim/CartilageContact.h"
 #include "kneesim/ExternalLoadSeries.h"
@@ -12,7 +10,6 @@
 #include "kneesim/KneeScene.h"
 #include "kneesim/LigamentSet.h"
 #include "kneesim/ModelFile.h"
-#include "kneesim/StateTrack.h"
 #include "kneesim/StoTable.h"
 #include "kneesim/ViewerWindow.h"
 
@@ -167,46 +164,6 @@ TEST(ViewerScene, ColourScalesStayFarFromTheCartilageColour) {
     const KneeSceneStyle st;
     for (const SimTK::Vec3& c : {st.bone, st.plateau, st.wrapSurface, st.contactArrow, st.loadArrow})
         EXPECT_GT((c - cartilage).norm(), 0.6);
-}
-
-TEST(ViewerStateTrack, SetsCoordinatesFromRadianAndDegreeTables) {
-    KneeModel model(loadModelSpec(kneeFile()));
-    const fs::path dir = fs::path(KNEESIM_TEST_TMP_DIR) / "viewer_state_track";
-    fs::create_directories(dir);
-    StoTable rad("states", {"knee_flexion", "knee_tx", "unrelated"});
-    rad.appendRow(0.0, {0.1, 0.001, 7});
-    rad.appendRow(0.5, {0.6, 0.002, 7});
-    rad.write((dir / "rad.sto").string());
-    StoTable deg("kinematics", {"knee_flexion"}, /*inDegrees=*/true);
-    deg.appendRow(0.0, {30});
-    deg.write((dir / "deg.sto").string());
-    const auto& flex = model.findCoordinate("knee_flexion");
-    const auto& tx = model.findCoordinate("knee_tx");
-    SimTK::State s = model.initialState();
-    const StateTrack a(model, (dir / "rad.sto").string());
-    EXPECT_EQ(a.numFrames(), 2);
-    EXPECT_EQ(a.numCoordinatesMatched(), 2);
-    EXPECT_EQ(a.frameAt(0.49), 0);
-    EXPECT_EQ(a.frameAt(0.5), 1);
-    EXPECT_EQ(a.frameAt(-1), 0);
-    a.apply(1, s);
-    EXPECT_DOUBLE_EQ(s.getTime(), 0.5);
-    EXPECT_NEAR(model.coordinateValue(s, flex), 0.6, 1e-15);
-    EXPECT_NEAR(model.coordinateValue(s, tx), 0.002, 1e-15);
-    const StateTrack b(model, (dir / "deg.sto").string());
-    b.apply(0, s);
-    EXPECT_NEAR(model.coordinateValue(s, flex), 30 * SimTK::Pi / 180, 1e-12);
-
-    StoTable other("states", {"hip_flexion"});
-    other.appendRow(0.0, {0.1});
-    other.write((dir / "other.sto").string());
-    try {
-        StateTrack c(model, (dir / "other.sto").string());
-        ADD_FAILURE() << "a table without the model's coordinates was accepted";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("no column names a coordinate of the model"), std::string::npos)
-            << e.what();
-    }
 }
 
 TEST(ViewerWindow, NoDisplayIsBadInputNamingTheOption) {

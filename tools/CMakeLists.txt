@@ -1,6 +1,6 @@
 # tools: the plotting scripts (plot_sto.py, plot_laxity.py, plot_cmc.py,
 # plot_loading.py, plot_sensitivity.py, plot_gait.py, plot_pressure_map.py, their shared save() in plot_common.py and
-# their reader sto.py; run by the programs' layer, scenarios/program) and the
+# their reader sto.py; run by the programs' layer, scenarios/programs/program) and the
 # analysis library KneeSim::analysis: general measurement and measured-data I/O
 # that know no chapter or model (gait trials: OpenSim ExternalLoads, trial
 # mapping, gait cycle, body weight; helical axes), on top of the signal
@@ -24,7 +24,7 @@ install(TARGETS analysis EXPORT KneeSimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY analysis/include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# Every script the programs run (scenarios/program/PlotScripts.cpp finds them
+# Every script the programs run (scenarios/programs/program/PlotScripts.cpp finds them
 # beside the installed models: share/kneesim/tools) and the modules they import.
 install(PROGRAMS plot_sto.py plot_laxity.py plot_cmc.py plot_loading.py plot_sensitivity.py plot_gait.py
   plot_pressure_map.py

@@ -5,7 +5,7 @@
 # into its per-step code (the studies only see an optional frame callback).
 #  - KneeScene: what is drawn (body-fixed decorations + a per-frame generator);
 #  - ViewerWindow: the Visualizer (search path, display check, camera, live frames);
-#  - StateTrack: states.sto rows turned into States of a model (replay).
+#  - Replay: a recorded run (knee_plugin's StatesReplay) played with the Visualizer's menus and sliders.
 file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB VIEWER_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/kneesim/*.h)
 add_library(viewer SHARED ${VIEWER_SOURCES} ${VIEWER_HEADERS})

@@ -2,7 +2,7 @@
 // What the binding files of the Python module kneesim share: one bind function
 // per area (module.cpp calls them in order) and the helpers every run() binding
 // uses. The bindings are thin: they fill a study's configuration from keyword
-// arguments the way the programs fill it from their options (scenarios/kneesim-*.cpp),
+// arguments the way the programs fill it from their options (scenarios/programs/kneesim-*.cpp),
 // call the study's run() with the GIL released, and call its writers; the
 // package (python/kneesim/__init__.py) reads the written tables and summary.
 #include "kneesim/ModelOverride.h"

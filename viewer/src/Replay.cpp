@@ -6,7 +6,7 @@
 
 namespace kneesim {
 
-void runReplay(ViewerWindow& window, const StateTrack& track, const ReplayOptions& options,
+void runReplay(ViewerWindow& window, const StatesReplay& track, const ReplayOptions& options,
                const std::atomic<bool>& stop) {
     using namespace replay_ids;
     using Clock = std::chrono::steady_clock;
@@ -56,7 +56,7 @@ void runReplay(ViewerWindow& window, const StateTrack& track, const ReplayOption
         last = now;
         if (step != 0) {  // one row; stepping pauses
             playing = false;
-            const int f = std::clamp(track.frameAt(t) + step, 0, track.numFrames() - 1);
+            const int f = std::clamp(track.rowAtOrBefore(t) + step, 0, track.numRows() - 1);
             t = track.time(f);
         } else if (playing) {
             t += dt * speed;
@@ -69,7 +69,7 @@ void runReplay(ViewerWindow& window, const StateTrack& track, const ReplayOption
                 }
             }
         }
-        const int f = track.frameAt(t);
+        const int f = track.rowAtOrBefore(t);
         if (f != shown) {
             track.apply(f, s);
             window.draw(s);

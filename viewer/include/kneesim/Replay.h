@@ -1,10 +1,10 @@
 #pragma once
-// Replay: a StateTrack played in a ViewerWindow with the Visualizer's own
+// Replay: a StatesReplay (a recorded run's states) played in a ViewerWindow with the Visualizer's own
 // controls. A "Replay" menu (play/pause, step forward, step back, restart, loop
 // on/off), a "Speed" slider (simulated seconds per real second) and a "Time"
 // slider (jump to a time); the space bar toggles play and the arrow keys step.
 // Played frames are the track's rows; between rows the last one is shown.
-#include "kneesim/StateTrack.h"
+#include "kneesim/StatesReplay.h"
 #include "kneesim/ViewerWindow.h"
 
 #include <atomic>
@@ -18,7 +18,7 @@ struct ReplayOptions {
 };
 
 /// Runs until `stop` becomes true or the window goes away (then returns).
-void runReplay(ViewerWindow& window, const StateTrack& track, const ReplayOptions& options,
+void runReplay(ViewerWindow& window, const StatesReplay& track, const ReplayOptions& options,
                const std::atomic<bool>& stop);
 
 /// The menu and slider ids (for tests that feed an InputSilo).

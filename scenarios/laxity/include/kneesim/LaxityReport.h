@@ -4,7 +4,7 @@
 // peak load, primary restraint, whether every step converged, and each peak
 // and the coupled rotation marked "in band" / "lax" / "stiff" against its
 // literature band, LaxityLiterature.h) and summary.md for a person.
-// (Plots are drawn by the program layer from these files: scenarios/program.)
+// (Plots are drawn by the program layer from these files: scenarios/programs/program.)
 #include "kneesim/LaxityLiterature.h"
 #include "kneesim/LaxityProtocol.h"
 

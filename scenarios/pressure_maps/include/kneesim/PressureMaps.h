@@ -16,9 +16,10 @@
 //                    peak pressure (Pa); the planes' rectangles (footprints)
 //     index.json     the maps written (label, time, reason, files)
 // Only positions matter to the contact: each instant is the states.sto row
-// nearest its time (the map's time is that row's).
+// nearest its time (the map's time is that row's), posed by StatesReplay.
 #include "kneesim/ContactPressureMap.h"
 #include "kneesim/KneeModel.h"
+#include "kneesim/StatesReplay.h"
 #include "kneesim/StoTable.h"
 
 #include <string>
@@ -30,30 +31,6 @@ struct PressureMapInstant {
     std::string label;   ///< file stem (letters, digits, '_', '.', '-')
     std::string reason;  ///< "requested", "peak total contact force", ...
     double time_s = 0;
-};
-
-/// A model re-posed at the rows of a states.sto (CmcRecorder.h's columns:
-/// every coordinate by name, value = sign * q).
-class StatesReplay {
-public:
-    /// InputError naming `statesPath` when a coordinate of the model is missing,
-    /// or the table has no rows; InputError naming the model when it has no contact.
-    StatesReplay(const KneeModel& model, const StoTable& states, const std::string& statesPath);
-    int numRows() const { return states_.numRows(); }
-    double time(int row) const { return states_.time(row); }
-    /// The row nearest t; InputError (`what` names the option) when t is outside
-    /// [first, last] time of the table (by more than 1e-9 s) or not finite.
-    int rowAt(double t_s, const std::string& what) const;
-    /// The state at a row, realized to Position.
-    const SimTK::State& pose(int row);
-    const KneeModel& model() const { return model_; }
-
-private:
-    const KneeModel& model_;
-    const StoTable& states_;
-    std::string path_;
-    SimTK::State state_;
-    std::vector<std::pair<SimTK::QIndex, std::vector<double>>> qs_;  // q index, q per row
 };
 
 /// Instants at the largest total and per-plane normal force (labels

@@ -5,6 +5,7 @@
 #include "kneesim/KneeModel.h"
 #include "kneesim/ModelFile.h"
 #include "kneesim/MomentArmAboutAxis.h"
+#include "kneesim/StatesReplay.h"
 #include "kneesim/StoTable.h"
 #include "kneesim/ZeroLagButterworth.h"
 
@@ -65,13 +66,6 @@ std::vector<double> columnAtStates(const StoTable& t, const std::string& label, 
         out[i] = v[size_t(r)];
     }
     return out;
-}
-
-std::vector<double> requireColumn(const StoTable& t, const std::string& label, const std::string& path) {
-    const auto& l = t.labels();
-    if (std::find(l.begin(), l.end(), label) == l.end())
-        throw InputError(path, "column '" + label + "'", "missing (named by the gait report file)");
-    return t.column(label);
 }
 
 bool hasColumn(const StoTable& t, const std::string& label) {
@@ -196,7 +190,6 @@ GaitKneeAnalysis analyseGaitKnee(const std::string& knee, const std::string& mod
     const fs::path summary = folder / "summary.json";
     if (fs::exists(summary)) a.modelChanges = readRecordedModelChanges(summary.string());
     KneeModel model(loadChangedModel(modelFile, nullptr, a.modelChanges, summary.string() + ": model_changes"));
-    SimTK::State s = model.initialState();
 
     // 1. Filter every coordinate over the whole record (uniform: one row per window).
     const int n = states.numRows();
@@ -204,18 +197,11 @@ GaitKneeAnalysis analyseGaitKnee(const std::string& knee, const std::string& mod
     for (int r = 0; r < n; ++r) time[r] = states.time(r);
     const double dt = (time.back() - time.front()) / double(n - 1);
     const double period = cycle.nextHeelStrike_s - cycle.heelStrike_s;
-    struct Q {
-        SimTK::QIndex index;
-        double sign;
-        std::vector<double> values;
-    };
-    std::vector<Q> qs;
-    for (const KneeModel::Coordinate& c : model.coordinates()) {
-        std::vector<double> v = requireColumn(states, c.name, statesPath);
-        // Filtering needs more samples than the filter's reach; very short records are used as they are.
-        if (n >= 4 && o.lowPass_Hz < 0.5 / dt) v = lowPassZeroLag(v, 1 / dt, o.lowPass_Hz, o.filterOrder);
-        qs.push_back({model.qIndex(s, c), c.sign, std::move(v)});
-    }
+    StatesReplay replay(model, states, statesPath);  // every coordinate of the model
+    // Filtering needs more samples than the filter's reach; very short records are used as they are.
+    if (n >= 4 && o.lowPass_Hz < 0.5 / dt)
+        replay.transformCoordinates(
+            [&](const std::vector<double>& v) { return lowPassZeroLag(v, 1 / dt, o.lowPass_Hz, o.filterOrder); });
     if (!(o.lowPass_Hz < 0.5 / dt) || n < 4)
         a.warnings.push_back("kinematics not filtered: " + std::to_string(n) + " samples at " + std::to_string(1 / dt) +
                              " Hz");
@@ -227,9 +213,7 @@ GaitKneeAnalysis analyseGaitKnee(const std::string& knee, const std::string& mod
     std::vector<SimTK::Transform> X_FT(n);
     std::vector<LineOfAction> lines(n);
     for (int r = 0; r < n; ++r) {
-        s.setTime(time[r]);
-        for (const Q& q : qs) s.updQ()[q.index] = q.sign * q.values[r];  // value = sign * q
-        model.system().realize(s, SimTK::Stage::Position);
+        const SimTK::State& s = replay.pose(r);
         const SimTK::Transform X_GF = femur.getBodyTransform(s);
         X_FT[r] = ~X_GF * tibia.getBodyTransform(s);
         if (!tendon.empty()) lines[r] = tendonLine(model, s, tendon, X_GF);

@@ -2,7 +2,7 @@
 // What every study's run() shares (KneeSim::scenarios): a stop request it polls
 // between units of work (load steps, report intervals, CMC windows), and how a
 // run ended, so a writer can write whatever exists.
-//   - A program (scenarios/program) owns the flag, sets it from a signal
+//   - A program (scenarios/programs/program) owns the flag, sets it from a signal
 //     handler, and passes its address; a library never installs handlers.
 //   - interrupted: the stop request was seen; the result holds the work done
 //     before it (the unit in progress is finished or dropped, never half-kept).

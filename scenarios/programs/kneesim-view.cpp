@@ -12,7 +12,7 @@
 #include "kneesim/ModelFile.h"
 #include "kneesim/ModelOverride.h"
 #include "kneesim/Replay.h"
-#include "kneesim/StateTrack.h"
+#include "kneesim/StatesReplay.h"
 #include "kneesim/ViewerWindow.h"
 #include "program/ExitCode.h"
 #include "program/NumericOption.h"
@@ -75,16 +75,16 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "warning: the run's external loads are not drawn: %s\n", e.what());
             }
         }
-        const StateTrack track(model, vf.statesFile);
+        const StatesReplay track(model, vf.statesFile, StatesReplay::Coverage::AnyCoordinate);
         ViewerOptions vo;
         vo.title = "kneesim-view " + folder;
         vo.plainBackground = !snapshot.empty();
         ViewerWindow window(model, vo, "kneesim-view");
-        std::fprintf(stderr, "replaying %s (%d rows, %.3f to %.3f s) on %s\n", vf.statesFile.c_str(), track.numFrames(),
+        std::fprintf(stderr, "replaying %s (%d rows, %.3f to %.3f s) on %s\n", vf.statesFile.c_str(), track.numRows(),
                      track.startTime(), track.endTime(), vf.modelFile.c_str());
         if (!snapshot.empty()) {
             SimTK::State s = model.initialState();
-            track.apply(track.frameAt(time_s.value_or(track.startTime())), s);
+            track.apply(track.rowAtOrBefore(time_s.value_or(track.startTime())), s);
             // The GUI process draws asynchronously: keep handing it the frame.
             const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(grabDelay_s);
             while (std::chrono::steady_clock::now() < end && !stop.load()) {

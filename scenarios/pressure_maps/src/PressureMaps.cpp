@@ -41,27 +41,12 @@ std::string timeLabel(double t) {
 
 }  // namespace
 
-// ---- StatesReplay --------------------------------------------------------------------
-StatesReplay::StatesReplay(const KneeModel& model, const StoTable& states, const std::string& statesPath)
-    : model_(model), states_(states), path_(statesPath) {
+namespace {
+void requireContact(const KneeModel& model) {
     if (!model.contact())
         throw InputError(model.spec().sourceFile, "contact", "the model has no cartilage contact: no pressure map");
-    if (states.numRows() == 0) throw InputError(statesPath, "rows", "no rows: nothing to map");
-    state_ = model.initialState();
-    for (const KneeModel::Coordinate& c : model.coordinates()) {
-        std::vector<double> v;
-        try {
-            v = states.column(c.name);
-        } catch (const std::out_of_range&) {
-            throw InputError(statesPath, "column " + c.name,
-                             "missing: the model's coordinate (is this run of that model?)");
-        }
-        for (double& x : v) x *= c.sign;  // value = sign * q
-        qs_.emplace_back(model.qIndex(state_, c), std::move(v));
-    }
 }
 
-namespace {
 // A time the table covers, or an InputError naming the option and the span.
 void checkCovered(const StoTable& states, const std::string& path, double t, const std::string& what) {
     if (states.numRows() == 0) throw InputError(path, "rows", "no rows: nothing to map");
@@ -71,24 +56,10 @@ void checkCovered(const StoTable& states, const std::string& path, double t, con
 }
 }  // namespace
 
-int StatesReplay::rowAt(double t, const std::string& what) const {
-    checkCovered(states_, path_, t, what);
-    int best = 0;
-    for (int r = 1; r < states_.numRows(); ++r)
-        if (std::abs(states_.time(r) - t) < std::abs(states_.time(best) - t)) best = r;
-    return best;
-}
-
-const SimTK::State& StatesReplay::pose(int row) {
-    state_.setTime(states_.time(row));
-    for (const auto& q : qs_) state_.updQ()[q.first] = q.second[row];
-    model_.system().realize(state_, SimTK::Stage::Position);
-    return state_;
-}
-
 // ---- instants -------------------------------------------------------------------------
 std::vector<PressureMapInstant> contactForcePeaks(StatesReplay& replay, double from_s, double to_s,
                                                   const std::string& prefix) {
+    requireContact(replay.model());
     const CartilageContact& c = *replay.model().contact();
     const int np = c.getNumPlanes();
     std::vector<double> best(np + 1, 0.0);
@@ -215,6 +186,7 @@ PressureMapRecord writeContactPressureMap(const ContactPressureMap& m, const Car
 std::vector<PressureMapRecord> writePressureMaps(StatesReplay& replay, const std::vector<PressureMapInstant>& instants,
                                                  const std::string& dir) {
     const KneeModel& model = replay.model();
+    requireContact(model);
     const CartilageContact& contact = *model.contact();
     const std::string meshBody = model.spec().contact.meshBody, planeBody = model.spec().contact.planeBody;
     std::vector<PressureMapRecord> out;
@@ -279,6 +251,7 @@ std::vector<PressureMapRecord> writePressureMapsForResults(const std::string& re
     for (double t : times_s) checkCovered(states, statesPath, t, "--times");  // before the model is built
     KneeModel model(loadChangedModel(modelFile, nullptr, detail::modelChangesFromJson(js, summaryPath),
                                      summaryPath + ": model_changes"));
+    requireContact(model);
     StatesReplay replay(model, states, statesPath);
     std::vector<PressureMapInstant> instants;
     for (double t : times_s) instants.push_back({timeLabel(t), "requested", t});
