@@ -14,6 +14,7 @@ results are written (``.result`` holds them) unless ``check=False``.
 """
 
 import json
+import numbers
 import os
 import tempfile
 
@@ -86,7 +87,7 @@ def _run(binding, out, check, *args, progress=None):
         raise InputError(f"python: progress: expected a callable, got {type(progress).__name__}")
     keep = out is not None
     if keep:
-        out = os.fspath(out)
+        out = os.fsdecode(out)  # str, pathlib and bytes paths alike
         os.makedirs(out, exist_ok=True)
         info = binding(str(out), *args, progress=progress)
         result = Result(str(out), info, True)
@@ -117,6 +118,26 @@ def _plain(value):
     return value
 
 
+def _names(keyword, value):
+    """One name or a list of names (never the characters of a string)."""
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)):
+        return [os.fsdecode(value)]
+    return list(value)
+
+
+def _numbers(keyword, value):
+    """One number or a list of numbers; a string is refused (not read digit by digit)."""
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)):
+        raise InputError(f"python: {keyword}: expected a number or a list of numbers, got the string {value!r}")
+    if isinstance(value, numbers.Real):
+        return [float(value)]
+    return [float(v) for v in value]
+
+
 def _kwargs(options):
     return {k: _plain(v) for k, v in options.items() if v is not None}
 
@@ -143,8 +164,8 @@ def run_laxity(study=None, model=None, tests=None, angles=None, remove=None, set
     ``progress(d)`` is called before each run with d = {"done", "total",
     "what", "warning"}; an exception it raises stops the suite (raised after
     the results are written)."""
-    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model), list(tests or []),
-                [float(a) for a in (angles or [])], list(remove or []), list(set or []), steps, ap_offset_ml_mm,
+    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model), _names("tests", tests),
+                _numbers("angles", angles), _names("remove", remove), _names("set", set), steps, ap_offset_ml_mm,
                 passive_max_flexion, tolerance, settle_attempts, bool(passive_dynamic), progress=progress)
 
 

@@ -2,6 +2,7 @@
 
 #include "CmcSettingsFields.h"
 #include "ModelChangesJson.h"
+#include "RangeCheck.h"
 #include "ReportFormat.h"
 #include "StudyFile.h"
 
@@ -186,7 +187,14 @@ std::string loadFrameBody(const ExternalForceEntry& e, const std::string& expres
 
 }  // namespace
 
+void checkGaitStudy(const GaitStudy& st) {
+    // 0: the whole cycle; otherwise a span after heel strike.
+    if (st.duration_s != 0) detail::requireInRange(st.duration_s, 0.01, 10, "gait study", "duration", "s");
+    detail::requireInRange(st.cycleFraction, 0.01, 1, "gait study", "cycle fraction", "");
+}
+
 GaitCycle findStudyGaitCycle(const GaitStudy& study) {
+    checkGaitStudy(study);
     return readTrialFiles(study).cycle;
 }
 
@@ -279,6 +287,7 @@ int addRecordedGaitLoads(const std::string& summaryJsonFile, KneeModel& model) {
 
 GaitKneeResult runGaitKnee(const GaitStudy& st, const std::string& kneeName, StopToken stop,
                            const GaitProgress& progress) {
+    checkGaitStudy(st);  // every front end's values, before any work
     const GaitKnee& knee = st.knee(kneeName);
     GaitKneeResult r;
     r.knee = kneeName;

@@ -2,6 +2,7 @@
 
 #include "CmcSettingsFields.h"
 #include "ModelChangesJson.h"
+#include "RangeCheck.h"
 #include "ReportFormat.h"
 #include "StudyFile.h"
 
@@ -162,10 +163,29 @@ SetUp setUp(const KneeFlexionStudy& study) {
 
 }  // namespace
 
+void checkKneeFlexionStudy(const KneeFlexionStudy& st) {
+    const std::string who = "knee-flexion study";
+    if (!std::isfinite(st.duration_s) || !(st.duration_s > 0))
+        throw InputError(st.studyFile, "duration_s", "expected a positive, finite simulated time (s)");
+    detail::requireInRange(st.duration_s, 0.01, 600, who, "duration", "s");
+    detail::requireInRange(st.settings.window_s, 1e-4, 0.1, who, "window", "s");
+    detail::requireInRange(st.settings.integratorAccuracy, 1e-10, 0.1, who, "accuracy", "");
+    detail::requireInRange(st.settings.activationChangeTime_s, 0, 1e3, who, "activation change time", "s");
+    detail::requireInRange(st.lowPass_Hz, 0, 1e4, who, "low-pass cutoff", "Hz");
+    const KneeFlexionTaskOptions& t = st.task;
+    detail::requireInRange(t.minFlexion_deg, 0, 120, who, "min flexion", "deg");
+    detail::requireInRange(t.maxFlexion_deg, 0, 120, who, "max flexion", "deg");
+    detail::requireInRange(t.frequency_Hz, 0.01, 5, who, "frequency", "Hz");
+    detail::requireInRange(t.ankleAngle_deg, -60, 40, who, "ankle angle", "deg");
+    for (const auto& [name, gain] : {std::pair{"kp", t.kneeKp}, std::pair{"kv", t.kneeKv},
+                                     std::pair{"ankle kp", t.ankleKp}, std::pair{"ankle kv", t.ankleKv}})
+        detail::requirePositiveUpTo(gain, 1e9, who, name, "");
+    detail::requireInRange(t.reserveOptimalForce_Nm, 0, 1e9, who, "reserve", "N m");
+}
+
 KneeFlexionResult runKneeFlexionStudy(const KneeFlexionStudy& study, StopToken stop,
                                       const KneeFlexionProgress& progress) {
-    if (!std::isfinite(study.duration_s) || !(study.duration_s > 0))
-        throw InputError(study.studyFile, "duration_s", "expected a positive, finite simulated time (s)");
+    checkKneeFlexionStudy(study);  // every front end's values, before any work
     SetUp u;
     try {
         u = setUp(study);

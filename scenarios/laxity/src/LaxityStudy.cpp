@@ -1,5 +1,6 @@
 #include "kneesim/LaxityStudy.h"
 
+#include "RangeCheck.h"
 #include "StudyFile.h"
 
 #include "kneesim/InputError.h"
@@ -77,7 +78,22 @@ LaxityStudy loadLaxityStudy(const std::string& path) {
     return st;
 }
 
+void checkLaxityStudy(const LaxityStudy& st) {
+    const std::string who = "laxity study";
+    for (const auto& [test, list] : st.angles_deg)
+        for (double a : list) detail::requireInRange(a, 0, 120, who, "angles", "deg of flexion");
+    const LaxityOptions& o = st.options;
+    detail::requireInRange(o.loadSteps, 1, 200, who, "load steps", "");
+    detail::requireInRange(o.apApplicationOffsetML_m, -0.05, 0.05, who, "ap_application_offset_ml", "m");
+    detail::requireInRange(o.passiveMaxFlexion_deg, 1, 120, who, "passive max flexion", "deg");
+    detail::requireInRange(o.passiveStep_deg, 0.01, 10, who, "passive step", "deg");
+    detail::requirePositiveUpTo(o.passiveHalfCycle_s, 600, who, "passive half cycle", "s");
+    detail::requirePositiveUpTo(o.equilibrium.forceTolerance, 1e3, who, "equilibrium tolerance", "N or N m");
+    detail::requireInRange(o.settleAttempts, 0, 10, who, "settle attempts", "");
+}
+
 LaxitySuiteResults runLaxityStudy(const LaxityStudy& study, StopToken stop, const LaxityProgressFn& progress) {
+    checkLaxityStudy(study);  // every front end's values, before any work
     const auto start = std::chrono::steady_clock::now();
     LaxitySuiteResults res;
     res.modelFile = study.modelFile;

@@ -131,6 +131,12 @@ int addRecordedGaitLoads(const std::string& summaryJsonFile, KneeModel& model);
 /// processes. Same checks of the GRF and ExternalLoads files.
 GaitCycle findStudyGaitCycle(const GaitStudy& study);
 
+/// The ranges a gait run can have, checked whoever filled it in (study file,
+/// kneesim-gait's options, Python): duration 0 (the cycle) or 0.01-10 s after
+/// heel strike, cycle fraction 0.01-1. InputError naming the field;
+/// findStudyGaitCycle and runGaitKnee call it before any work.
+void checkGaitStudy(const GaitStudy& study);
+
 struct GaitKneeResult {
     std::string knee;
     GaitTrial trial;

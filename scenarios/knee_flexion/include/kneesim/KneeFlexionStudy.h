@@ -82,6 +82,14 @@ struct KneeFlexionProgress {
     FrameObserver frame;
 };
 
+/// The ranges a knee-flexion study can run, checked whoever filled it in
+/// (study file, kneesim-cmc's options, Python): duration 0.01-600 s, window
+/// 0.1-100 ms, accuracy 1e-10-0.1, activation change time 0-1000 s, low-pass
+/// 0-10 kHz, flexion 0-120 deg, frequency 0.01-5 Hz, ankle -60-40 deg, gains in
+/// (0, 1e9], reserve 0-1e9 N m. InputError naming the field; runKneeFlexionStudy
+/// calls it before any work.
+void checkKneeFlexionStudy(const KneeFlexionStudy& study);
+
 /// Build the model and the task (InputError for bad input, before any window),
 /// then run CMC to duration_s. `stop` is polled before every window. A CMC
 /// failure is recorded in the result (outcome.failure), not thrown; a set-up

@@ -52,6 +52,13 @@ struct LaxityProgress {
 };
 using LaxityProgressFn = std::function<void(const LaxityProgress&)>;
 
+/// The ranges a laxity study can run, checked whoever filled it in (study
+/// file, program options, Python): angles 0-120 deg, 1-200 load steps, the AP
+/// offset within +-50 mm, passive flexion to 1-120 deg in 0.01-10 deg steps, a
+/// half cycle up to 600 s, an equilibrium tolerance in (0, 1000], 0-10 settle
+/// attempts. InputError naming the field and the range; runLaxityStudy calls it.
+void checkLaxityStudy(const LaxityStudy& study);
+
 /// Read the literature file and build the rig (InputError for a bad
 /// literature file, model, bundle or change: before any work) and run every test at every angle; passive flexion as
 /// options.passivePath says (runPassiveFlexionPath). `stop` is polled before
