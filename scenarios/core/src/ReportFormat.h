@@ -1,9 +1,10 @@
 #pragma once
 // What the study reports share when they write summary.md / summary.json
 // (KneeSim::scenarios, internal): number formatting that survives NaN, and
-// the per-coordinate tracking and reserve table of a CMC run.
+// the per-coordinate tracking and reserve table of a CMC run (Report.h).
 #include "kneesim/CmcRecorder.h"
 #include "kneesim/MuscleCmc.h"
+#include "kneesim/Report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -29,29 +30,21 @@ inline std::string fmt(double v, int digits = 2) {
 }
 
 /// The tracking table (mean / RMS / max error, RMS / max reserve per tracked
-/// coordinate) as Markdown into `md` and as objects appended to the JSON array
-/// `rows` (keys coordinate, unit, mean_abs_error, rms_error, max_abs_error,
-/// rms_reserve, max_abs_reserve, reserve_unit).
-inline void writeTrackingTable(const std::vector<CmcTrackingSummary>& tracking, std::ostream& md,
-                               nlohmann::json& rows) {
-    md << "| coordinate | mean abs error | RMS error | max abs error | RMS reserve | max abs reserve |\n"
-          "|---|---|---|---|---|---|\n";
-    if (!rows.is_array()) rows = nlohmann::json::array();
-    for (const CmcTrackingSummary& s : tracking) {
-        const char* u = s.rotational ? "deg" : "m";
-        const char* f = s.rotational ? "N m" : "N";
-        md << "| " << s.coordinate << " | " << s.meanAbsError << " " << u << " | " << s.rmsError << " " << u << " | "
-           << s.maxAbsError << " " << u << " | " << s.rmsReserve << " " << f << " | " << s.maxAbsReserve << " " << f
-           << " |\n";
-        rows.push_back({{"coordinate", s.coordinate},
-                        {"unit", u},
-                        {"mean_abs_error", s.meanAbsError},
-                        {"rms_error", s.rmsError},
-                        {"max_abs_error", s.maxAbsError},
-                        {"rms_reserve", s.rmsReserve},
-                        {"max_abs_reserve", s.maxAbsReserve},
-                        {"reserve_unit", f}});
-    }
+/// coordinate) into `report` under `key`: JSON row keys coordinate, unit,
+/// mean_abs_error, rms_error, max_abs_error, rms_reserve, max_abs_reserve,
+/// reserve_unit; errors in deg or m, reserves in N m or N (per row).
+inline void addTrackingTable(Report& report, const std::string& key, const std::vector<CmcTrackingSummary>& tracking,
+                             const std::string& title = "") {
+    std::vector<ReportColumn> columns = {
+        {"coordinate", "coordinate", "", 3},           {"unit", "unit", "", 3},
+        {"mean_abs_error", "mean abs error", "", 3},   {"rms_error", "RMS error", "", 3},
+        {"max_abs_error", "max abs error", "", 3},     {"rms_reserve", "RMS reserve", "", 3},
+        {"max_abs_reserve", "max abs reserve", "", 3}, {"reserve_unit", "reserve unit", "", 3}};
+    std::vector<std::vector<ReportCell>> rows;
+    for (const CmcTrackingSummary& s : tracking)
+        rows.push_back({s.coordinate, std::string(s.rotational ? "deg" : "m"), s.meanAbsError, s.rmsError,
+                        s.maxAbsError, s.rmsReserve, s.maxAbsReserve, std::string(s.rotational ? "N m" : "N")});
+    report.table(key, std::move(columns), std::move(rows), title);
 }
 
 /// The console report of a CMC run: CPU per simulated s by step (linearize,

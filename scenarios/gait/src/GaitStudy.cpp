@@ -11,6 +11,7 @@
 #include "kneesim/InputError.h"
 #include "kneesim/KinematicKnee.h"
 #include "kneesim/ModelFile.h"
+#include "kneesim/Report.h"
 #include "kneesim/StoTable.h"
 #include "kneesim/TimeSeriesColumns.h"
 #include "kneesim/ZeroLagButterworth.h"
@@ -372,78 +373,78 @@ GaitKneeResult runGaitKnee(const GaitStudy& st, const std::string& kneeName, Sto
 
 namespace {
 
-nlohmann::json cpuBreakdown(const MuscleCmcStats& st, double T) {
+// Where a window's CPU time went, per simulated second, into report key "cpu".
+void addCpuBreakdown(Report& rep, const MuscleCmcStats& st, double T) {
     T = T > 0 ? T : 1.0;
     const double cpu =
         st.desiredAccelerations_s + st.linearize_s + st.bounds_s + st.optimize_s + st.excitations_s + st.integrate_s;
-    return {{"cpu_s_per_simulated_s", cpu / T},
-            {"linearize", st.linearize_s / T},
-            {"bounds", st.bounds_s / T},
-            {"optimize", st.optimize_s / T},
-            {"excitations", st.excitations_s / T},
-            {"integrate", st.integrate_s / T},
-            {"realizations_per_simulated_s", st.realizations / T},
-            {"steps_taken_per_simulated_s", st.stepsTaken / T},
-            {"optimizer_iterations_per_window", st.windows ? double(st.optimizerIterations) / st.windows : 0.0},
-            {"ipopt_fallbacks", st.ipoptFallbacks}};
+    rep.value("cpu.cpu_s_per_simulated_s", cpu / T);
+    rep.value("cpu.linearize", st.linearize_s / T);
+    rep.value("cpu.bounds", st.bounds_s / T);
+    rep.value("cpu.optimize", st.optimize_s / T);
+    rep.value("cpu.excitations", st.excitations_s / T);
+    rep.value("cpu.integrate", st.integrate_s / T);
+    rep.value("cpu.realizations_per_simulated_s", st.realizations / T);
+    rep.value("cpu.steps_taken_per_simulated_s", st.stepsTaken / T);
+    rep.value("cpu.optimizer_iterations_per_window", st.windows ? double(st.optimizerIterations) / st.windows : 0.0);
+    rep.value("cpu.ipopt_fallbacks", int(st.ipoptFallbacks));
 }
 
 }  // namespace
 
 void writeGaitKneeResults(const GaitStudy& st, const GaitKneeResult& r, const std::string& dir) {
-    namespace fs = std::filesystem;
     r.recorder->write(dir);
     const GaitKnee& knee = st.knee(r.knee);
     const GaitCycle& c = r.trial.cycle;
-    const std::vector<CmcTrackingSummary> cycle = r.recorder->summarize(c.start_s);
     const double perSim = r.simulated_s > 0 ? r.wall_s / r.simulated_s : 0;
-    nlohmann::json js;
-    js["knee"] = r.knee;
-    js["model"] = knee.modelFile;
-    js["model_changes"] = detail::modelChangesJson(st.modelChanges);
-    js["capacity_mode"] = knee.capacity;
-    js["study"] = st.studyFile;
-    js["trial"] = {{"ik", r.trial.ikFile},
-                   {"grf", r.trial.grfFile},
-                   {"external_loads", r.trial.externalLoadsFile},
-                   {"mapping", r.trial.mappingFile}};
-    js["heel_strike_s"] = c.start_s;
-    js["toe_off_s"] = c.toeOff_s;
-    js["next_heel_strike_s"] = c.end_s;
-    js["simulated_from_s"] = r.trial.simulatedStart_s;
-    js["simulated_to_s"] = r.trial.simulatedStart_s + r.simulated_s;
-    js["planned_to_s"] = r.trial.simulatedEnd_s;
-    js["lead_in_s"] = st.leadIn_s;
-    js["simulated_s"] = r.simulated_s;
-    js["wall_s"] = r.wall_s;
-    js["wall_s_per_simulated_s"] = perSim;
-    js["cpu"] = cpuBreakdown(r.cmc->stats(), r.simulated_s);
-    js["windows"] = r.recorder->numWindows();
-    js["outcome"] = r.outcome.failed ? "failed" : r.outcome.interrupted ? "interrupted" : "completed";
+    Report rep;
+    rep.heading("Gait (seed Chapter 5): " + r.knee + " knee");
+    rep.value("knee", r.knee);
+    rep.pathFact("model", "Model", knee.modelFile);
+    for (const std::string& n : st.modelChanges.notes()) rep.fact("", "Model changed", n);
+    rep.value("model_changes.remove", st.modelChanges.removedBundles);
+    std::vector<std::string> sets;
+    for (const ModelOverride& m : st.modelChanges.overrides) sets.push_back(m.text);
+    rep.value("model_changes.set", sets);
+    rep.fact("capacity_mode", "Capacity mode", knee.capacity);
+    rep.pathFact("study", "Study", st.studyFile);
+    // The trial's files: readers (the viewer's replay, kneesim-gait-report) resolve them.
+    rep.value("trial.ik", r.trial.ikFile);
+    rep.value("trial.grf", r.trial.grfFile);
+    rep.value("trial.external_loads", r.trial.externalLoadsFile);
+    rep.value("trial.mapping", r.trial.mappingFile);
+    rep.pathFact("", "Trial (IK)", r.trial.ikFile);
+    rep.fact("heel_strike_s", "Heel strike", c.start_s, "s", 5);
+    rep.fact("toe_off_s", "Toe-off", c.toeOff_s, "s", 5);
+    rep.fact("next_heel_strike_s", "Next heel strike", c.end_s, "s", 5);
+    rep.fact("", "Heel-strike threshold (vertical GRF)", c.threshold_N, "N", 3);
+    rep.fact("simulated_from_s", "Simulated from", r.trial.simulatedStart_s, "s", 5);
+    rep.fact("simulated_to_s", "Simulated to", r.trial.simulatedStart_s + r.simulated_s, "s", 5);
+    rep.value("planned_to_s", r.trial.simulatedEnd_s);
+    rep.fact("lead_in_s", "Lead-in before heel strike", st.leadIn_s, "s", 3);
+    rep.value("simulated_s", r.simulated_s);
+    rep.value("windows", int(r.recorder->numWindows()));
+    rep.fact("", "Windows", std::to_string(int(r.recorder->numWindows())));
+    rep.fact("wall_s", "Wall time", r.wall_s, "s", 3);
+    rep.fact("wall_s_per_simulated_s", "Wall-s per simulated s", perSim, "", 3);
+    addCpuBreakdown(rep, r.cmc->stats(), r.simulated_s);
+    rep.value("outcome", std::string(r.outcome.failed        ? "failed"
+                                     : r.outcome.interrupted ? "interrupted"
+                                                             : "completed"));
+    rep.fact("grf_cop_to_foot_origin_m.max", "GRF centre of pressure to the model's foot origin, max (loaded windows)",
+             r.copDistanceMax_m, "m", 3);
+    rep.fact("grf_cop_to_foot_origin_m.mean", "GRF centre of pressure to the model's foot origin, mean",
+             r.copDistanceMean_m, "m", 3);
     if (r.outcome.failed) {
-        js["failure"] = r.outcome.failure.cause;
-        js["failure_time_s"] = r.outcome.failure.time_s;
+        rep.paragraph("**FAILED:** " + r.outcome.failure.cause);
+        rep.value("failure", r.outcome.failure.cause);
+        rep.value("failure_time_s", r.outcome.failure.time_s);
     }
-    js["grf_cop_to_foot_origin_m"] = {{"max", r.copDistanceMax_m}, {"mean", r.copDistanceMean_m}};
-    js["tracking_from_s"] = c.start_s;
-    js["tracking"] = nlohmann::json::array();
-    std::ostringstream md;
-    md << "# Gait (seed Chapter 5): " << r.knee << " knee\n\nModel: `" << knee.modelFile << "`  \n";
-    for (const std::string& n : st.modelChanges.notes()) md << "Model changed: " << n << "  \n";
-    md << "Capacity mode: " << knee.capacity << "  \nCycle: heel strike " << c.start_s << " s, toe-off " << c.toeOff_s
-       << " s, next heel strike " << c.end_s << " s (threshold " << c.threshold_N
-       << " N)  \nSimulated: " << r.trial.simulatedStart_s << " to " << r.trial.simulatedStart_s + r.simulated_s
-       << " s (lead-in " << st.leadIn_s << " s before heel strike) in " << r.recorder->numWindows() << " windows; wall "
-       << r.wall_s << " s (" << perSim << " wall-s per simulated s)  \n"
-       << "GRF centre of pressure to the model's foot origin (ground plane, loaded windows): max " << r.copDistanceMax_m
-       << " m, mean " << r.copDistanceMean_m << " m\n\n";
-    if (r.outcome.failed) md << "**FAILED:** " << r.outcome.failure.cause << "\n\n";
-    if (r.outcome.interrupted) md << "**INTERRUPTED**\n\n";
-    md << "Over the cycle (t >= heel strike):\n\n";
-    detail::writeTrackingTable(cycle, md, js["tracking"]);
-    md << "\n" << gaitKneeConsoleReport(r) << "\n";
-    writeTextFileAtomically((fs::path(dir) / "summary.md").string(), md.str());
-    writeTextFileAtomically((fs::path(dir) / "summary.json").string(), js.dump(2) + "\n");
+    if (r.outcome.interrupted) rep.paragraph("**INTERRUPTED**");
+    rep.value("tracking_from_s", c.start_s);
+    detail::addTrackingTable(rep, "tracking", r.recorder->summarize(c.start_s), "Over the cycle (t >= heel strike):");
+    rep.paragraph("```\n" + gaitKneeConsoleReport(r) + "\n```");
+    rep.write(dir);
 }
 
 void writeGaitCycleJson(const GaitStudy& st, const GaitCycle& c, const std::string& file) {

@@ -230,46 +230,45 @@ KneeFlexionResult runKneeFlexionStudy(const KneeFlexionStudy& study, StopToken s
 }
 
 void writeKneeFlexionResults(const KneeFlexionStudy& study, const KneeFlexionResult& r, const std::string& dir) {
-    namespace fs = std::filesystem;
     r.recorder->write(dir);
     const KneeFlexionTaskOptions& o = study.task;
     const CmcRecorder& rec = *r.recorder;
-    const std::vector<CmcTrackingSummary> all = rec.summarize(0.0);
     std::string posture;
-    for (const auto& [name, deg] : o.heldPosture_deg) {
-        std::ostringstream p;
-        p << (posture.empty() ? "" : ", ") << name << " " << deg << " deg";
-        posture += p.str();
-    }
-    std::ostringstream md;
-    md << "# CMC knee-flexion task\n\nModel: `" << study.modelFile << "`  \n";
-    for (const std::string& n : study.modelChanges.notes()) md << "Model changed: " << n << "  \n";
-    md << "Capacity mode: " << study.capacity << "  \nTask: knee flexion " << o.minFlexion_deg << "-"
-       << o.maxFlexion_deg << " deg at " << o.frequency_Hz << " Hz; ankle at " << o.ankleAngle_deg << " deg; "
-       << posture << " (held)  \nSimulated: " << r.simulated_s << " s in " << rec.numWindows() << " windows; wall time "
-       << r.wall_s << " s (" << (r.simulated_s > 0 ? r.wall_s / r.simulated_s : 0) << " wall-s per simulated s)\n\n";
-    if (r.outcome.failed) md << "**FAILED:** " << r.outcome.failure.cause << "\n\n";
-    if (r.outcome.interrupted) md << "**INTERRUPTED** at t = " << r.simulated_s << " s\n\n";
-    nlohmann::json js;
-    js["model"] = study.modelFile;
-    js["model_changes"] = detail::modelChangesJson(study.modelChanges);
-    js["study"] = study.studyFile;
-    js["capacity_mode"] = study.capacity;
-    js["simulated_s"] = r.simulated_s;
-    js["wall_s"] = r.wall_s;
-    js["windows"] = rec.numWindows();
-    js["failed"] = r.outcome.failed;
-    js["interrupted"] = r.outcome.interrupted;
-    detail::writeTrackingTable(all, md, js["tracking"]);
+    for (const auto& [name, deg] : o.heldPosture_deg)
+        posture += (posture.empty() ? "" : ", ") + name + " " + formatSignificant(deg, 3) + " deg";
+    Report rep;
+    rep.heading("CMC knee-flexion task");
+    rep.pathFact("model", "Model", study.modelFile);
+    for (const std::string& n : study.modelChanges.notes()) rep.fact("", "Model changed", n);
+    rep.value("model_changes.remove", study.modelChanges.removedBundles);
+    std::vector<std::string> sets;
+    for (const ModelOverride& m : study.modelChanges.overrides) sets.push_back(m.text);
+    rep.value("model_changes.set", sets);
+    rep.pathFact("study", "Study", study.studyFile);
+    rep.fact("capacity_mode", "Capacity mode", study.capacity);
+    rep.fact("", "Task",
+             "knee flexion " + formatSignificant(o.minFlexion_deg, 3) + "-" + formatSignificant(o.maxFlexion_deg, 3) +
+                 " deg at " + formatSignificant(o.frequency_Hz, 3) + " Hz; ankle at " +
+                 formatSignificant(o.ankleAngle_deg, 3) + " deg; " + posture + " (held)");
+    rep.fact("simulated_s", "Simulated", r.simulated_s, "s", 4);
+    rep.value("windows", int(rec.numWindows()));
+    rep.fact("", "Windows", std::to_string(rec.numWindows()));
+    rep.fact("wall_s", "Wall time", r.wall_s, "s", 3);
+    rep.fact("", "Wall-s per simulated s", r.simulated_s > 0 ? r.wall_s / r.simulated_s : 0.0, "", 3);
+    rep.value("failed", r.outcome.failed);
+    rep.value("interrupted", r.outcome.interrupted);
     if (r.outcome.failed) {
-        js["failure"] = r.outcome.failure.cause;
-        js["failure_time_s"] = r.outcome.failure.time_s;
+        rep.paragraph("**FAILED:** " + r.outcome.failure.cause);
+        rep.value("failure", r.outcome.failure.cause);
+        rep.value("failure_time_s", r.outcome.failure.time_s);
     }
-    md << "\nFiles: states.sto, kinematics.sto, excitations.sto, activations.sto, muscle_forces.sto, "
-          "ligament_forces.sto, contact.sto, tracking.sto, reserves.sto, optimizer.sto (one row per "
-       << study.settings.window_s * 1000 << " ms window).\n";
-    writeTextFileAtomically((fs::path(dir) / "summary.md").string(), md.str());
-    writeTextFileAtomically((fs::path(dir) / "summary.json").string(), js.dump(2) + "\n");
+    if (r.outcome.interrupted) rep.paragraph("**INTERRUPTED** at t = " + formatSignificant(r.simulated_s, 4) + " s");
+    detail::addTrackingTable(rep, "tracking", rec.summarize(0.0));
+    rep.paragraph(
+        "Files: states.sto, kinematics.sto, excitations.sto, activations.sto, muscle_forces.sto, "
+        "ligament_forces.sto, contact.sto, tracking.sto, reserves.sto, optimizer.sto (one row per " +
+        formatSignificant(study.settings.window_s * 1000, 3) + " ms window).");
+    rep.write(dir);
 }
 
 std::string kneeFlexionConsoleReport(const KneeFlexionResult& r) {

@@ -73,16 +73,23 @@ void writeRunStatus(const fs::path& folder, const RunStatus& status) {
     if (fs::exists(md)) {
         std::string text = readWhole(md);
         std::ostringstream line;
-        line << "\n**Run status: " << describe(status) << "** (exit code " << status.exitCode << ")";
+        line << "**Run status: " << describe(status) << "** (exit code " << status.exitCode << ")";
         if (status.outcome == RunOutcome::Interrupted)
             line << ": the tables hold only what was computed before the signal";
         line << ".\n";
-        for (const std::string& f : status.failures) line << "\n- failure: " << f;
-        for (const std::string& w : status.warnings) line << "\n- warning: " << w;
+        if (!status.failures.empty() || !status.warnings.empty()) line << "\n";
+        for (const std::string& f : status.failures) line << "- failure: " << f << "\n";
+        for (const std::string& w : status.warnings) line << "- warning: " << w << "\n";
         line << "\n";
-        // After the title line, so the heading stays first.
-        const size_t eol = text.find('\n');
-        text.insert(eol == std::string::npos ? text.size() : eol + 1, line.str());
+        // After the title line and its blank line, so the heading stays first
+        // and one blank line separates each paragraph.
+        size_t at = text.find('\n');
+        at = at == std::string::npos ? text.size() : at + 1;
+        if (at < text.size() && text[at] == '\n')
+            ++at;
+        else
+            line.str("\n" + line.str());
+        text.insert(at, line.str());
         writeTextFileAtomically(md.string(), text);
     }
 }
