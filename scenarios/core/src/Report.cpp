@@ -82,6 +82,12 @@ nlohmann::json number(double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+nlohmann::json cellJson(const ReportCell& cell) {
+    if (const double* x = std::get_if<double>(&cell)) return number(*x);
+    if (const std::string* t = std::get_if<std::string>(&cell)) return *t;
+    return nullptr;
+}
+
 std::string withUnit(const std::string& value, const std::string& unit) {
     return unit.empty() || value == "n/a" ? value : value + " " + unit;
 }
@@ -173,23 +179,32 @@ Report& Report::table(const std::string& key, std::vector<ReportColumn> columns,
                                         " cells for " + std::to_string(columns.size()) + " columns");
         nlohmann::json o = nlohmann::json::object();
         for (size_t c = 0; c < columns.size(); ++c) {
-            nlohmann::json& cell = o[columns[c].key];
-            if (const double* x = std::get_if<double>(&row[c]))
-                cell = number(*x);
-            else if (const std::string* t = std::get_if<std::string>(&row[c]))
-                cell = *t;
-            else
-                cell = nullptr;
+            o[columns[c].key] = cellJson(row[c]);
         }
         array.push_back(o);
     }
-    at(d_->json, key) = array;
+    if (!key.empty()) at(d_->json, key) = array;
     Block b{Block::Table};
     b.key = key;
     b.text = title;
     b.columns = std::move(columns);
     b.rows = std::move(rows);
     d_->blocks.push_back(std::move(b));
+    return *this;
+}
+
+Report& Report::jsonRows(const std::string& key, const std::vector<std::string>& keys,
+                         const std::vector<std::vector<ReportCell>>& rows) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const auto& row : rows) {
+        if (row.size() != keys.size())
+            throw std::invalid_argument("Report::jsonRows '" + key + "': a row has " + std::to_string(row.size()) +
+                                        " cells for " + std::to_string(keys.size()) + " keys");
+        nlohmann::json o = nlohmann::json::object();
+        for (size_t c = 0; c < keys.size(); ++c) o[keys[c]] = cellJson(row[c]);
+        array.push_back(o);
+    }
+    at(d_->json, key) = array;
     return *this;
 }
 

@@ -437,7 +437,7 @@ GaitReportResult writeGaitReport(const GaitReportInputs& in) {
         md << "\n## Contact pressure maps\n\nPer knee with a cartilage contact, at the peak total contact force "
               "within each window (tables: per triangle; figures: tools/plot_pressure_map.py).\n";
     for (const auto& [knee, records] : maps) {
-        md << pressureMapsMarkdown(records, knee + "/pressure_maps", "### `" + knee + "`");
+        md << pressureMapsMarkdown(records, knee + "/pressure_maps", "`" + knee + "`", 3);
         nlohmann::json arr = nlohmann::json::array();
         for (const PressureMapRecord& m : records)
             arr.push_back({{"label", m.instant.label},

@@ -26,13 +26,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using detail::fmt;
 using detail::num;
 
-nlohmann::json postureJson(const PostureMeans& p) {
-    return {{"samples", p.samples},
-            {"anterior_tibia_mm", num(1000 * p.anterior_m)},
-            {"internal_rotation_deg", num(p.internalRotation_deg)},
-            {"superior_patella_mm", num(1000 * p.superiorPatella_m)}};
-}
-
 void writeSeries(const LoadingAnalysis& a, const std::string& path) {
     StoTable t("filtered_kinematics",
                {"knee_flexion", "anterior_tibia_translation_mm", "internal_rotation", "superior_patella_translation_mm",
@@ -103,65 +96,75 @@ void writeLoadingCondition(const LoadingStudy& study, const LoadingConditionResu
         writeAxes(a, (fs::path(dir) / "helical_axes.sto").string());
     }
     const double perSim = r.run.simulated_s > 0 ? r.run.wall_s / r.run.simulated_s : kNaN;
-    nlohmann::json js;
-    js["condition"] = r.condition;
-    js["study"] = study.studyFile;
-    js["model"] = study.flexion.modelFile;
-    js["model_changes"] = detail::modelChangesJson(r.modelChanges);
-    js["simulated_s"] = r.run.simulated_s;
-    js["wall_s"] = r.run.wall_s;
-    js["wall_s_per_simulated_s"] = num(perSim);
-    js["cpu_s_in_windows"] = r.cpuInWindows_s;
-    js["cpu_s_per_simulated_s"] = num(r.run.simulated_s > 0 ? r.cpuInWindows_s / r.run.simulated_s : kNaN);
-    js["failed"] = r.run.outcome.failed;
-    js["interrupted"] = r.run.outcome.interrupted;
-    if (r.run.outcome.failed) js["failure"] = r.run.outcome.failure.cause;
-    js["analysed"] = a.analysed;
-    js["pressure_maps"] = nlohmann::json::array();
-    for (const PressureMapRecord& m : maps)
-        js["pressure_maps"].push_back({{"label", m.instant.label},
-                                       {"reason", m.instant.reason},
-                                       {"time_s", m.instant.time_s},
-                                       {"total_force_N", m.totalForce_N},
-                                       {"file", "pressure_maps/" + m.csvFile}});
-    js["analysis_warnings"] = r.analysisWarnings;
-    js["extended"] = postureJson(a.extended);
-    js["flexed"] = postureJson(a.flexed);
-    js["quadriceps"] = {{"peak_activation", a.quadricepsPeak},
-                        {"peak_s", a.quadricepsPeak_s},
-                        {"event", study.condition(r.condition).quadricepsEvent},
-                        {"event_s", num(a.quadricepsEvent_s)},
-                        {"lead_s", num(a.quadricepsLead_s)}};
-    js["tracking"] = nlohmann::json::array();
-    if (r.run.recorder->numWindows() > 0)
-        for (const CmcTrackingSummary& s : r.run.recorder->summarize(study.analysis.from_s))
-            js["tracking"].push_back({{"coordinate", s.coordinate},
-                                      {"mean_abs_error", s.meanAbsError},
-                                      {"max_abs_error", s.maxAbsError},
-                                      {"max_abs_reserve", s.maxAbsReserve}});
-    std::ostringstream md;
-    md << "# Loading condition: " << r.condition << "\n\nSimulated " << fmt(r.run.simulated_s) << " s, wall "
-       << fmt(r.run.wall_s, 1) << " s (" << fmt(perSim) << " wall-s per simulated s; CPU in the CMC windows "
-       << fmt(r.run.simulated_s > 0 ? r.cpuInWindows_s / r.run.simulated_s : kNaN) << " s per simulated s)\n\n";
-    if (r.run.outcome.failed) md << "**FAILED:** " << r.run.outcome.failure.cause << "\n\n";
-    for (const std::string& w : r.analysisWarnings) md << "Warning: " << w << "\n\n";
-    if (a.analysed) {
-        md << "| posture | anterior tibia (mm) | internal rotation (deg) | superior patella (mm) | samples |\n"
-              "|---|---|---|---|---|\n";
-        auto posture = [&](const char* name, const PostureMeans& p) {
-            md << "| " << name << " | " << fmt(1000 * p.anterior_m) << " | " << fmt(p.internalRotation_deg) << " | "
-               << fmt(1000 * p.superiorPatella_m) << " | " << p.samples << " |\n";
-        };
-        posture("extended", a.extended);
-        posture("flexed", a.flexed);
-        md << "\nQuadriceps mean activation peaks at " << fmt(a.quadricepsPeak, 3)
-           << " at t = " << fmt(a.quadricepsPeak_s) << " s; nearest peak "
-           << study.condition(r.condition).quadricepsEvent << " at t = " << fmt(a.quadricepsEvent_s) << " s (lead "
-           << fmt(a.quadricepsLead_s) << " s)\n";
+    const double cpuPerSim = r.run.simulated_s > 0 ? r.cpuInWindows_s / r.run.simulated_s : kNaN;
+    Report rep;
+    rep.heading("Loading condition: " + r.condition);
+    rep.value("condition", r.condition);
+    rep.pathFact("study", "Study", study.studyFile);
+    rep.pathFact("model", "Model", study.flexion.modelFile);
+    for (const std::string& n : r.modelChanges.notes()) rep.fact("", "Model changed", n);
+    rep.value("model_changes.remove", r.modelChanges.removedBundles);
+    std::vector<std::string> sets;
+    for (const ModelOverride& m : r.modelChanges.overrides) sets.push_back(m.text);
+    rep.value("model_changes.set", sets);
+    rep.fact("simulated_s", "Simulated", r.run.simulated_s, "s", 4);
+    rep.fact("wall_s", "Wall time", r.run.wall_s, "s", 3);
+    rep.fact("wall_s_per_simulated_s", "Wall-s per simulated s", perSim, "", 3);
+    rep.value("cpu_s_in_windows", r.cpuInWindows_s);
+    rep.fact("cpu_s_per_simulated_s", "CPU-s per simulated s in the CMC windows", cpuPerSim, "", 3);
+    rep.value("failed", r.run.outcome.failed);
+    rep.value("interrupted", r.run.outcome.interrupted);
+    if (r.run.outcome.failed) {
+        rep.paragraph("**FAILED:** " + r.run.outcome.failure.cause);
+        rep.value("failure", r.run.outcome.failure.cause);
     }
-    if (allTables) md << pressureMapsMarkdown(maps, "pressure_maps");
-    writeTextFileAtomically((fs::path(dir) / "summary.md").string(), md.str());
-    writeTextFileAtomically((fs::path(dir) / "summary.json").string(), js.dump(2) + "\n");
+    for (const std::string& w : r.analysisWarnings) rep.paragraph("Warning: " + w);
+    rep.value("analysed", a.analysed);
+    rep.value("analysis_warnings", r.analysisWarnings);
+    // The JSON keeps one object per posture; the Markdown shows them as a table.
+    for (const auto& [name, p] : {std::pair{"extended", &a.extended}, std::pair{"flexed", &a.flexed}}) {
+        const std::string k = name;
+        rep.value(k + ".samples", p->samples);
+        rep.value(k + ".anterior_tibia_mm", 1000 * p->anterior_m);
+        rep.value(k + ".internal_rotation_deg", p->internalRotation_deg);
+        rep.value(k + ".superior_patella_mm", 1000 * p->superiorPatella_m);
+    }
+    const std::string event = study.condition(r.condition).quadricepsEvent;
+    rep.value("quadriceps.peak_activation", a.quadricepsPeak);
+    rep.value("quadriceps.peak_s", a.quadricepsPeak_s);
+    rep.value("quadriceps.event", event);
+    rep.value("quadriceps.event_s", a.quadricepsEvent_s);
+    rep.value("quadriceps.lead_s", a.quadricepsLead_s);
+    if (a.analysed) {
+        std::vector<std::vector<ReportCell>> rows;
+        for (const auto& [name, p] : {std::pair{"extended", &a.extended}, std::pair{"flexed", &a.flexed}})
+            rows.push_back({std::string(name), 1000 * p->anterior_m, p->internalRotation_deg,
+                            1000 * p->superiorPatella_m, std::to_string(p->samples)});
+        rep.table("",
+                  {{"posture", "posture", "", 3},
+                   {"anterior_tibia_mm", "anterior tibia", "mm", 3},
+                   {"internal_rotation_deg", "internal rotation", "deg", 3},
+                   {"superior_patella_mm", "superior patella", "mm", 3},
+                   {"samples", "samples", "", 3}},
+                  std::move(rows));
+        rep.paragraph("Quadriceps mean activation peaks at " + formatSignificant(a.quadricepsPeak, 3) +
+                      " at t = " + formatSignificant(a.quadricepsPeak_s, 3) + " s; nearest peak " + event +
+                      " at t = " + formatSignificant(a.quadricepsEvent_s, 3) + " s (lead " +
+                      formatSignificant(a.quadricepsLead_s, 2) + " s)");
+    }
+    std::vector<std::vector<ReportCell>> mapRows;
+    for (const PressureMapRecord& m : maps)
+        mapRows.push_back(
+            {m.instant.label, m.instant.reason, m.instant.time_s, m.totalForce_N, "pressure_maps/" + m.csvFile});
+    // JSON only (the Markdown's section below lists them for people).
+    rep.jsonRows("pressure_maps", {"label", "reason", "time_s", "total_force_N", "file"}, std::move(mapRows));
+    std::vector<std::vector<ReportCell>> tracking;
+    if (r.run.recorder->numWindows() > 0)
+        for (const CmcTrackingSummary& t : r.run.recorder->summarize(study.analysis.from_s))
+            tracking.push_back({t.coordinate, t.meanAbsError, t.maxAbsError, t.maxAbsReserve});
+    rep.jsonRows("tracking", {"coordinate", "mean_abs_error", "max_abs_error", "max_abs_reserve"}, std::move(tracking));
+    if (allTables) addPressureMapsSection(rep, maps, "pressure_maps");
+    rep.write(dir);
 }
 
 LoadingComparison compareLoading(const LoadingStudy& study, const LoadingConditionResult& b,

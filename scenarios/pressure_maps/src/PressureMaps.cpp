@@ -210,21 +210,33 @@ std::vector<PressureMapRecord> writePressureMaps(StatesReplay& replay, const std
     return out;
 }
 
-std::string pressureMapsMarkdown(const std::vector<PressureMapRecord>& maps, const std::string& relDir,
-                                 const std::string& heading) {
-    std::ostringstream md;
-    md << "\n" << heading << "\n\n";
+void addPressureMapsSection(Report& report, const std::vector<PressureMapRecord>& maps, const std::string& relDir,
+                            const std::string& heading, int headingLevel) {
+    report.heading(heading, headingLevel);
     if (maps.empty()) {
-        md << "None written.\n";
-        return md.str();
+        report.paragraph("None written.");
+        return;
     }
-    md << "| instant | t (s) | force (N) | contact area (mm^2) | peak pressure (MPa) | table | figure |\n"
-          "|---|---|---|---|---|---|---|\n";
+    std::vector<std::vector<ReportCell>> rows;
     for (const PressureMapRecord& r : maps)
-        md << "| " << r.instant.reason << " | " << fmt(r.instant.time_s, 3) << " | " << fmt(r.totalForce_N, 1) << " | "
-           << fmt(1e6 * r.totalArea_m2, 1) << " | " << fmt(1e-6 * r.peakPressure_Pa, 2) << " | " << relDir << "/"
-           << r.csvFile << " | " << relDir << "/" << r.instant.label << ".png |\n";
-    return md.str();
+        rows.push_back({r.instant.reason, r.instant.time_s, r.totalForce_N, 1e6 * r.totalArea_m2,
+                        1e-6 * r.peakPressure_Pa, relDir + "/" + r.csvFile, relDir + "/" + r.instant.label + ".png"});
+    report.table("",
+                 {{"instant", "instant", "", 3},
+                  {"time_s", "t", "s", 4},
+                  {"force_N", "force", "N", 4},
+                  {"area_mm2", "contact area", "mm^2", 4},
+                  {"peak_pressure_MPa", "peak pressure", "MPa", 3},
+                  {"table", "table", "", 3},
+                  {"figure", "figure", "", 3}},
+                 std::move(rows));
+}
+
+std::string pressureMapsMarkdown(const std::vector<PressureMapRecord>& maps, const std::string& relDir,
+                                 const std::string& heading, int headingLevel) {
+    Report r;
+    addPressureMapsSection(r, maps, relDir, heading, headingLevel);
+    return "\n" + r.markdown() + "\n";
 }
 
 std::vector<PressureMapRecord> writePressureMapsForResults(const std::string& resultsDir,

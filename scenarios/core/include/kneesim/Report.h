@@ -7,7 +7,7 @@
 //                         JSON (an empty key: Markdown only)
 //   value                 JSON only (machine fields the text says otherwise)
 //   table                 both: a Markdown table (titles with units), a JSON
-//                         array of row objects under its key
+//                         array of row objects under its key (empty: Markdown only)
 // Numbers: JSON keeps every digit (NaN, "not measured", is null); Markdown
 // shows each to the significant digits it resolves (formatSignificant), so a
 // summary never prints 0.0588951 deg. Keys may be dotted ("model_changes.set")
@@ -61,6 +61,10 @@ public:
     Report& value(const std::string& key, const std::vector<std::string>& v);
     Report& table(const std::string& key, std::vector<ReportColumn> columns, std::vector<std::vector<ReportCell>> rows,
                   const std::string& title = "");
+    /// JSON only: an array of row objects with these keys (e.g. records a
+    /// reader needs that the Markdown shows otherwise).
+    Report& jsonRows(const std::string& key, const std::vector<std::string>& keys,
+                     const std::vector<std::vector<ReportCell>>& rows);
 
     /// Markdown; paths relative to resultsDir (see displayPath).
     std::string markdown(const std::string& resultsDir = "") const;

@@ -19,6 +19,7 @@
 // nearest its time (the map's time is that row's), posed by StatesReplay.
 #include "kneesim/ContactPressureMap.h"
 #include "kneesim/KneeModel.h"
+#include "kneesim/Report.h"
 #include "kneesim/StatesReplay.h"
 #include "kneesim/StoTable.h"
 
@@ -57,9 +58,15 @@ PressureMapRecord writeContactPressureMap(const ContactPressureMap& map, const C
 std::vector<PressureMapRecord> writePressureMaps(StatesReplay& replay, const std::vector<PressureMapInstant>& instants,
                                                  const std::string& dir);
 
-/// A Markdown section listing the maps (paths relative to the summary: relDir/<label>.csv).
+/// The section listing the maps (paths relative to the summary:
+/// relDir/<label>.csv), added to a study's Report: Markdown only (a study's
+/// JSON lists its maps in its own shape).
+void addPressureMapsSection(Report& report, const std::vector<PressureMapRecord>& maps, const std::string& relDir,
+                            const std::string& heading = "Contact pressure maps", int headingLevel = 2);
+
+/// The same section as Markdown text, for a summary not yet written as a Report.
 std::string pressureMapsMarkdown(const std::vector<PressureMapRecord>& maps, const std::string& relDir,
-                                 const std::string& heading = "## Contact pressure maps");
+                                 const std::string& heading = "Contact pressure maps", int headingLevel = 2);
 
 /// From a finished results folder: its states.sto and the model its
 /// summary.json records ("model"). Times (s) or, with none, the force peaks
