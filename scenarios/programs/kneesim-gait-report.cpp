@@ -6,8 +6,8 @@
 // so the folder is not replaced as the simulation programs replace --out).
 #include "kneesim/GaitReport.h"
 #include "kneesim/InputError.h"
-#include "program/ExitCode.h"
 #include "program/PlotScripts.h"
+#include "program/ProgramRun.h"
 
 #include <CLI/CLI.hpp>
 
@@ -22,25 +22,17 @@ int main(int argc, char** argv) {
     app.add_option("RESULTS_DIR", dir, "folder holding gait_cycle.json and one folder per knee")->required();
     app.add_option("--report", report, "the gait report file")->capture_default_str();
     app.add_flag("--no-plots", noPlots, "skip the PNG figures");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return program::exitCodeForParseResult(app.exit(e));
-    }
-    try {
-        if (!std::filesystem::is_directory(dir)) throw InputError(dir, "", "not a folder");
-        const GaitReportResult r = writeGaitReport({dir, {}, report});
-        std::cout << "gait comparison of " << r.knees.size() << " knee(s) written to " << dir << "/summary.md\n";
-        for (const std::string& k : r.missingKnees) std::cout << "  not run: " << k << "\n";
-        for (const std::string& why : r.notAnalysed) std::cerr << "warning: not analysed: " << why << "\n";
-        if (!noPlots && !program::runPlotScript("plot_gait.py", dir, /*quiet=*/true))
-            std::cerr << "warning: plotting failed (plot_gait.py); the .sto and summary files are written\n";
-        if (!noPlots)
-            for (const std::string& f : program::plotPressureMapFolders(dir))
-                std::cerr << "warning: plotting failed (plot_pressure_map.py, " << f
-                          << "); the maps' tables are written\n";
-        return program::exitCodeFor(program::RunOutcome::Succeeded);
-    } catch (...) {
-        return program::reportCurrentException("kneesim-gait-report");
-    }
+    return program::runMain(
+        "kneesim-gait-report", app, argc, argv, dir, program::OutputKind::InPlace, [&](program::ProgramRun& run) {
+            if (!std::filesystem::is_directory(dir)) throw InputError(dir, "", "not a folder");
+            const GaitReportResult r = writeGaitReport({dir, {}, report});
+            std::cout << "gait comparison of " << r.knees.size() << " knee(s) written to " << dir << "/summary.md\n";
+            for (const std::string& k : r.missingKnees) std::cout << "  not run: " << k << "\n";
+            for (const std::string& why : r.notAnalysed) run.warn("not analysed: " + why);
+            if (!noPlots && !program::runPlotScript("plot_gait.py", dir, /*quiet=*/true))
+                run.warn("plotting failed (plot_gait.py); the .sto and summary files are written");
+            if (!noPlots)
+                for (const std::string& f : program::plotPressureMapFolders(dir))
+                    run.warn("plotting failed (plot_pressure_map.py, " + f + "); the maps' tables are written");
+        });
 }

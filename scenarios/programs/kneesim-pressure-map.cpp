@@ -9,8 +9,8 @@
 // --out). Exit codes (RELIABILITY.md): 0 written; 2 bad input (no states.sto, a
 // model that cannot be loaded, a time outside the run); 1 anything else.
 #include "kneesim/PressureMaps.h"
-#include "program/ExitCode.h"
 #include "program/PlotScripts.h"
+#include "program/ProgramRun.h"
 
 #include <CLI/CLI.hpp>
 
@@ -28,21 +28,14 @@ int main(int argc, char** argv) {
     app.add_flag("--peaks", peaks, "map the contact force peaks and the flexion peak (the default)")->excludes(t);
     app.add_option("--out", out, "output folder (default RESULTS_DIR/pressure_maps)");
     app.add_flag("--no-plots", noPlots, "skip the PNG figures");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return program::exitCodeForParseResult(app.exit(e));
-    }
-    try {
-        if (out.empty()) out = (std::filesystem::path(dir) / "pressure_maps").string();
-        const std::vector<PressureMapRecord> maps = writePressureMapsForResults(dir, times, out);
-        for (const PressureMapRecord& m : maps)
-            std::cout << out << "/" << m.csvFile << ": t = " << m.instant.time_s << " s, " << m.instant.reason
-                      << ", force " << m.totalForce_N << " N, area " << 1e6 * m.totalArea_m2 << " mm^2\n";
-        if (!noPlots && !program::runPlotScript("plot_pressure_map.py", out, /*quiet=*/true))
-            std::cerr << "warning: plotting failed (plot_pressure_map.py); the tables are written\n";
-        return program::exitCodeFor(program::RunOutcome::Succeeded);
-    } catch (...) {
-        return program::reportCurrentException("kneesim-pressure-map");
-    }
+    return program::runMain(
+        "kneesim-pressure-map", app, argc, argv, dir, program::OutputKind::InPlace, [&](program::ProgramRun& run) {
+            if (out.empty()) out = (std::filesystem::path(dir) / "pressure_maps").string();
+            const std::vector<PressureMapRecord> maps = writePressureMapsForResults(dir, times, out);
+            for (const PressureMapRecord& m : maps)
+                std::cout << out << "/" << m.csvFile << ": t = " << m.instant.time_s << " s, " << m.instant.reason
+                          << ", force " << m.totalForce_N << " N, area " << 1e6 * m.totalArea_m2 << " mm^2\n";
+            if (!noPlots && !program::runPlotScript("plot_pressure_map.py", out, /*quiet=*/true))
+                run.warn("plotting failed (plot_pressure_map.py); the tables are written");
+        });
 }

@@ -16,6 +16,7 @@
 #include "kneesim/ViewerWindow.h"
 #include "program/ExitCode.h"
 #include "program/NumericOption.h"
+#include "program/ProgramRun.h"
 #include "program/ScreenGrab.h"
 #include "program/StopSignal.h"
 #include "program/ViewFolder.h"
@@ -50,67 +51,52 @@ int main(int argc, char** argv) {
     app.add_option("--grab-delay", grabDelay_s, "seconds to let the window draw before the snapshot")
         ->capture_default_str()
         ->check(program::FiniteRange(0.1, 60.0));
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return program::exitCodeForParseResult(app.exit(e));
-    }
-    const program::StopSignalGuard stopGuard;
-    const std::atomic<bool>& stop = *program::stopRequestedFlag();
-    try {
-        const program::ViewFolder vf = program::resolveViewFolder(folder, modelFile, statesFile);
-        // The model the run used: its file and the changes its summary records
-        // (none with --model, which names the model to draw as it is).
-        const ModelChanges changes =
-            (modelFile.empty() && !vf.summaryFile.empty()) ? readRecordedModelChanges(vf.summaryFile) : ModelChanges{};
-        KneeModel model(loadChangedModel(vf.modelFile, nullptr, changes, vf.summaryFile + ": model_changes"));
-        model.matter().setShowDefaultGeometry(false);  // Simbody's frame sketches; the scene draws the bodies
-        // A gait knee's run: its trial's GRF, drawn as the live view draws it.
-        // A trial that cannot be read any more only loses the arrows.
-        if (!vf.summaryFile.empty()) {
-            try {
-                const int n = addRecordedGaitLoads(vf.summaryFile, model);
-                if (n > 0) std::fprintf(stderr, "drawing the trial's %d external load(s)\n", n);
-            } catch (const std::exception& e) {
-                std::fprintf(stderr, "warning: the run's external loads are not drawn: %s\n", e.what());
+    return program::runMain(
+        "kneesim-view", app, argc, argv, folder, program::OutputKind::InPlace, [&](program::ProgramRun& run) {
+            const std::atomic<bool>& stop = *program::stopRequestedFlag();
+            const program::ViewFolder vf = program::resolveViewFolder(folder, modelFile, statesFile);
+            // The model the run used: its file and the changes its summary records
+            // (none with --model, which names the model to draw as it is).
+            const ModelChanges changes = (modelFile.empty() && !vf.summaryFile.empty())
+                                             ? readRecordedModelChanges(vf.summaryFile)
+                                             : ModelChanges{};
+            KneeModel model(loadChangedModel(vf.modelFile, nullptr, changes, vf.summaryFile + ": model_changes"));
+            model.matter().setShowDefaultGeometry(false);  // Simbody's frame sketches; the scene draws the bodies
+            // A gait knee's run: its trial's GRF, drawn as the live view draws it.
+            // A trial that cannot be read any more only loses the arrows.
+            if (!vf.summaryFile.empty()) {
+                try {
+                    const int n = addRecordedGaitLoads(vf.summaryFile, model);
+                    if (n > 0) std::fprintf(stderr, "drawing the trial's %d external load(s)\n", n);
+                } catch (const std::exception& e) {
+                    run.warn(std::string("the run's external loads are not drawn: ") + e.what());
+                }
             }
-        }
-        const StatesReplay track(model, vf.statesFile, StatesReplay::Coverage::AnyCoordinate);
-        ViewerOptions vo;
-        vo.title = "kneesim-view " + folder;
-        vo.plainBackground = !snapshot.empty();
-        ViewerWindow window(model, vo, "kneesim-view");
-        std::fprintf(stderr, "replaying %s (%d rows, %.3f to %.3f s) on %s\n", vf.statesFile.c_str(), track.numRows(),
-                     track.startTime(), track.endTime(), vf.modelFile.c_str());
-        if (!snapshot.empty()) {
-            SimTK::State s = model.initialState();
-            track.apply(track.rowAtOrBefore(time_s.value_or(track.startTime())), s);
-            // The GUI process draws asynchronously: keep handing it the frame.
-            const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(grabDelay_s);
-            while (std::chrono::steady_clock::now() < end && !stop.load()) {
-                window.draw(s);
-                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            const StatesReplay track(model, vf.statesFile, StatesReplay::Coverage::AnyCoordinate);
+            ViewerOptions vo;
+            vo.title = "kneesim-view " + folder;
+            vo.plainBackground = !snapshot.empty();
+            ViewerWindow window(model, vo, "kneesim-view");
+            std::fprintf(stderr, "replaying %s (%d rows, %.3f to %.3f s) on %s\n", vf.statesFile.c_str(),
+                         track.numRows(), track.startTime(), track.endTime(), vf.modelFile.c_str());
+            if (!snapshot.empty()) {
+                SimTK::State s = model.initialState();
+                track.apply(track.rowAtOrBefore(time_s.value_or(track.startTime())), s);
+                // The GUI process draws asynchronously: keep handing it the frame.
+                const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(grabDelay_s);
+                while (std::chrono::steady_clock::now() < end && !stop.load()) {
+                    window.draw(s);
+                    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                }
+                std::string error;
+                if (!program::grabScreen(std::getenv("DISPLAY"), snapshot, error)) return run.fail(error);
+                std::printf("wrote %s (t = %.4f s)\n", snapshot.c_str(), s.getTime());
+                return;
             }
-            std::string error;
-            if (!program::grabScreen(std::getenv("DISPLAY"), snapshot, error)) {
-                std::fprintf(stderr, "error: %s\n", error.c_str());
-                return program::exit_code::kRunFailed;
-            }
-            std::printf("wrote %s (t = %.4f s)\n", snapshot.c_str(), s.getTime());
-            return program::exit_code::kSucceeded;
-        }
-        ReplayOptions ro;
-        ro.speed = speed;
-        ro.loop = !noLoop;
-        ro.play = !paused;
-        runReplay(window, track, ro, stop);
-        return stop.load() ? program::exitCodeFor(program::RunOutcome::Interrupted, program::stopSignal())
-                           : program::exit_code::kSucceeded;
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return program::exit_code::kBadInput;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return program::exit_code::kRunFailed;
-    }
+            ReplayOptions ro;
+            ro.speed = speed;
+            ro.loop = !noLoop;
+            ro.play = !paused;
+            runReplay(window, track, ro, stop);  // a stop request ends it: exit 130/143
+        });
 }

@@ -84,6 +84,33 @@ TEST(RunMain, ExceptionsMapToTheScheme) {
     EXPECT_EQ(nlohmann::json::parse(readFile(base / "out.failed" / "run.json"))["failures"][0], "5 of 22 runs failed");
 }
 
+TEST(RunMain, InPlaceProgramsGetTheSameSchemeAndTheirFolderIsNotSwapped) {
+    // kneesim-gait-report, kneesim-pressure-map, kneesim-view write into (or
+    // only read) a folder they do not own: no working folder, no swap, no run.json.
+    const fs::path dir = freshFolder("in_place");
+    writeFile(dir / "states.sto", "the run's");
+    EXPECT_EQ(runParsed("prog", dir.string(), OutputKind::InPlace,
+                        [&](ProgramRun& run) {
+                            EXPECT_EQ(run.out(), dir);
+                            writeFile(run.out() / "summary.md", "report");
+                        }),
+              0);
+    EXPECT_EQ(runParsed("prog", dir.string(), OutputKind::InPlace,
+                        [](ProgramRun&) { throw InputError("summary.json", "model", "unknown model"); }),
+              2);
+    EXPECT_EQ(runParsed("prog", dir.string(), OutputKind::InPlace,
+                        [](ProgramRun&) { throw std::runtime_error("the screen grab failed"); }),
+              1);
+    EXPECT_EQ(runParsed("prog", dir.string(), OutputKind::InPlace, [](ProgramRun& run) { run.fail("no map"); }), 1);
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir.parent_path()))
+        if (e.path().filename().string().rfind(dir.filename().string(), 0) == 0)
+            names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{dir.filename().string()}) << "no .partial, .failed or .previous";
+    EXPECT_FALSE(fs::exists(dir / "run.json"));
+    EXPECT_EQ(readFile(dir / "states.sto"), "the run's");
+}
+
 TEST(RunMain, AWarningKeepsExit0AndIsRecordedInTheSummaries) {
     const fs::path base = freshFolder("warning");
     const int code = runParsed("prog", (base / "out").string(), OutputKind::Folder, [](ProgramRun& run) {

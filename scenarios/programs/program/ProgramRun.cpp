@@ -39,19 +39,12 @@ int runMain(const std::string& program, CLI::App& app, int argc, char** argv, co
     return runParsed(program, out, kind, body);
 }
 
-int runParsed(const std::string& program, const std::string& out, OutputKind kind, const ProgramBody& body) {
-    std::optional<RunFolder> folder;
-    try {
-        folder.emplace(out, kind);
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "error: %s: %s\n", program.c_str(), e.what());
-        return exitCodeFor(RunOutcome::BadInput);
-    }
+namespace {
 
+// The body under the stop flag, its exceptions mapped to the outcome.
+RunStatus runBody(const std::string& program, ProgramRun& run, const ProgramBody& body) {
     RunStatus status;
     status.program = program;
-    ProgramRun run(folder->workingPath());
-    for (const std::string& w : folder->warnings()) run.warn(w);
     {
         const StopSignalGuard stopOnSignal;
         try {
@@ -79,6 +72,30 @@ int runParsed(const std::string& program, const std::string& out, OutputKind kin
     status.failures = run.failures();
     status.warnings = run.warnings();
     for (const std::string& f : status.failures) std::fprintf(stderr, "\nerror: %s\n", f.c_str());
+    return status;
+}
+
+}  // namespace
+
+int runParsed(const std::string& program, const std::string& out, OutputKind kind, const ProgramBody& body) {
+    if (kind == OutputKind::InPlace) {  // nothing to prepare or swap: the same scheme of outcomes and exit codes
+        ProgramRun run(out);
+        const RunStatus status = runBody(program, run, body);
+        if (status.outcome == RunOutcome::Interrupted)
+            std::fprintf(stderr, "%s: %s\n", program.c_str(), describe(status).c_str());
+        return status.exitCode;
+    }
+    std::optional<RunFolder> folder;
+    try {
+        folder.emplace(out, kind);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "error: %s: %s\n", program.c_str(), e.what());
+        return exitCodeFor(RunOutcome::BadInput);
+    }
+
+    ProgramRun run(folder->workingPath());
+    for (const std::string& w : folder->warnings()) run.warn(w);
+    const RunStatus status = runBody(program, run, body);
 
     if (status.outcome == RunOutcome::BadInput && folder->isEmpty()) {
         folder->discard();  // nothing was computed: nothing to keep, --out untouched

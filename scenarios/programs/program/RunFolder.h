@@ -31,7 +31,11 @@
 
 namespace kneesim::program {
 
-enum class OutputKind { Folder, File };
+/// What a program writes: a results folder or one file, each transactional
+/// (RunFolder below); or InPlace, files inside a folder the program does not
+/// own (a report or maps written into an existing results folder, a viewer
+/// that writes nothing): no working folder, no swap, no run.json.
+enum class OutputKind { Folder, File, InPlace };
 
 class RunFolder {
 public:
