@@ -39,7 +39,7 @@ target_include_directories(kneesim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kneesim_tests PRIVATE knee_plugin analysis cmc scenarios scenarios_program viewer
   nlohmann_json::nlohmann_json GTest::gtest_main loading_diagnostics)
 kneesim_use_test_paths(kneesim_tests)
-add_dependencies(kneesim_tests kneesim-loading kneesim-gait-report)  # test_kneesim_loading.cpp, test_gait_report.cpp run them
+add_dependencies(kneesim_tests kneesim-loading kneesim-gait-report kneesim-cmc kneesim-pressure-map)  # the tests that run them (test_kneesim_*.cpp, test_gait_report.cpp)
 gtest_discover_tests(kneesim_tests DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 900 ENVIRONMENT "KNEESIM_REFERENCE_DIR=${KNEESIM_REFERENCE_DIR}")
 endif()

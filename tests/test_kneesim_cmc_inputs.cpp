@@ -12,6 +12,7 @@
 #include "program/SpawnedProgram.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -217,4 +218,31 @@ TEST(MuscleCmcInputs, ADivergedRunStopsWithTheCoordinateAndItsError) {
         EXPECT_NE(w.find("knee_flexion"), std::string::npos) << w;
         EXPECT_NEAR(e.time(), 0.05, 1e-9);
     }
+}
+
+TEST(MuscleCmcInputs, ModelChangesReachTheRunAndItsSummaryAndAReplayAppliesThemAgain) {
+    // kneesim-cmc takes the programs' one --remove/--set grammar; the summary
+    // records the changes and kneesim-pressure-map rebuilds the changed model.
+    const std::string out = kTmp + "/changed";
+    std::filesystem::remove_all(out);
+    const Result r = runProgram(
+        "--duration 0.05 --remove aCM --set LCL.stiffness*=2 --set pPCL.reference_strain+=0.01 "
+        "--out " +
+        out);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::ifstream js(out + "/summary.json");
+    const nlohmann::json s = nlohmann::json::parse(js);
+    EXPECT_EQ(s["model_changes"]["remove"], nlohmann::json::array({"aCM"}));
+    EXPECT_EQ(s["model_changes"]["set"], nlohmann::json::array({"LCL.stiffness*=2", "pPCL.reference_strain+=0.01"}));
+    std::ifstream md(out + "/summary.md");
+    std::stringstream text;
+    text << md.rdbuf();
+    EXPECT_NE(text.str().find("Model changed: removed aCM"), std::string::npos) << text.str();
+    // The ligament table has no aCM column: the run was of the changed model.
+    const StoTable ligaments = readStoFile(out + "/ligament_forces.sto");
+    for (const std::string& l : ligaments.labels()) EXPECT_EQ(l.find("aCM"), std::string::npos) << l;
+    const test::ProgramResult maps = test::runProgram("kneesim-pressure-map", {out, "--times", "0.05", "--no-plots"},
+                                                      kTmp + "/changed_maps.log.txt");
+    EXPECT_EQ(maps.exitCode, 0) << maps.output;
+    EXPECT_TRUE(std::filesystem::exists(out + "/pressure_maps/index.json")) << maps.output;
 }

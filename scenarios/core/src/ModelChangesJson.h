@@ -3,6 +3,7 @@
 // "model_changes" entry of a summary.json, {"remove": [names], "set": [texts]}.
 #include "kneesim/InputError.h"
 #include "kneesim/ModelOverride.h"
+#include "kneesim/Report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -11,13 +12,14 @@
 
 namespace kneesim::detail {
 
-inline nlohmann::json modelChangesJson(const ModelChanges& c) {
-    nlohmann::json j;
-    j["remove"] = c.removedBundles;
+/// The changes in a Report: a "Model changed" line each in Markdown, and
+/// "model_changes" {"remove", "set"} in JSON (what readRecordedModelChanges reads).
+inline void addModelChanges(Report& report, const ModelChanges& c) {
+    for (const std::string& n : c.notes()) report.fact("", "Model changed", n);
     std::vector<std::string> sets;
     for (const ModelOverride& o : c.overrides) sets.push_back(o.text);
-    j["set"] = sets;
-    return j;
+    report.value("model_changes.remove", c.removedBundles);
+    report.value("model_changes.set", sets);
 }
 
 /// The summary's "model_changes" (none when absent); InputError naming `file`.

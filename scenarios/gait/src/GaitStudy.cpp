@@ -401,11 +401,7 @@ void writeGaitKneeResults(const GaitStudy& st, const GaitKneeResult& r, const st
     rep.heading("Gait (seed Chapter 5): " + r.knee + " knee");
     rep.value("knee", r.knee);
     rep.pathFact("model", "Model", knee.modelFile);
-    for (const std::string& n : st.modelChanges.notes()) rep.fact("", "Model changed", n);
-    rep.value("model_changes.remove", st.modelChanges.removedBundles);
-    std::vector<std::string> sets;
-    for (const ModelOverride& m : st.modelChanges.overrides) sets.push_back(m.text);
-    rep.value("model_changes.set", sets);
+    detail::addModelChanges(rep, st.modelChanges);
     rep.fact("capacity_mode", "Capacity mode", knee.capacity);
     rep.pathFact("study", "Study", st.studyFile);
     // The trial's files: readers (the viewer's replay, kneesim-gait-report) resolve them.

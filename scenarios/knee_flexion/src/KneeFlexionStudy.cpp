@@ -239,11 +239,7 @@ void writeKneeFlexionResults(const KneeFlexionStudy& study, const KneeFlexionRes
     Report rep;
     rep.heading("CMC knee-flexion task");
     rep.pathFact("model", "Model", study.modelFile);
-    for (const std::string& n : study.modelChanges.notes()) rep.fact("", "Model changed", n);
-    rep.value("model_changes.remove", study.modelChanges.removedBundles);
-    std::vector<std::string> sets;
-    for (const ModelOverride& m : study.modelChanges.overrides) sets.push_back(m.text);
-    rep.value("model_changes.set", sets);
+    detail::addModelChanges(rep, study.modelChanges);
     rep.pathFact("study", "Study", study.studyFile);
     rep.fact("capacity_mode", "Capacity mode", study.capacity);
     rep.fact("", "Task",

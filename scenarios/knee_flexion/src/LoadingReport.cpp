@@ -102,11 +102,7 @@ void writeLoadingCondition(const LoadingStudy& study, const LoadingConditionResu
     rep.value("condition", r.condition);
     rep.pathFact("study", "Study", study.studyFile);
     rep.pathFact("model", "Model", study.flexion.modelFile);
-    for (const std::string& n : r.modelChanges.notes()) rep.fact("", "Model changed", n);
-    rep.value("model_changes.remove", r.modelChanges.removedBundles);
-    std::vector<std::string> sets;
-    for (const ModelOverride& m : r.modelChanges.overrides) sets.push_back(m.text);
-    rep.value("model_changes.set", sets);
+    detail::addModelChanges(rep, r.modelChanges);
     rep.fact("simulated_s", "Simulated", r.run.simulated_s, "s", 4);
     rep.fact("wall_s", "Wall time", r.run.wall_s, "s", 3);
     rep.fact("wall_s_per_simulated_s", "Wall-s per simulated s", perSim, "", 3);
