@@ -72,3 +72,15 @@ def test_write_gives_a_model_file_that_reads_back_the_same(tmp_path):
 def test_a_model_argument_of_the_wrong_type_is_refused():
     with pytest.raises(kneesim.InputError, match="model"):
         kneesim.run_laxity(model=42, **ARGS)
+
+
+def test_every_run_takes_the_model_object(tmp_path):
+    limb = kneesim.load_model(MODELS / "lower_limb" / "lower_limb.toml")
+    limb.remove_ligament("aCM")
+    cmc = kneesim.run_knee_flexion(model=limb, duration=0.05, out=tmp_path / "cmc")
+    assert "aCM" not in " ".join(cmc.table("ligament_forces").columns)
+    assert json.loads((tmp_path / "cmc" / "summary.json").read_text())["model"] == str(tmp_path / "cmc" / "model.toml")
+    gait = kneesim.run_gait(knee="intact", model=limb, duration=0.05, out=tmp_path / "gait")
+    assert "aCM" not in " ".join(gait.table("ligament_forces").columns)
+    loading = kneesim.run_loading(model=limb, condition="elastic", duration=0.05, out=tmp_path / "loading")
+    assert "aCM" not in " ".join(loading.table("elastic/ligament_forces").columns)
