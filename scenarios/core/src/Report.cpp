@@ -85,7 +85,15 @@ nlohmann::json number(double v) {
 nlohmann::json cellJson(const ReportCell& cell) {
     if (const double* x = std::get_if<double>(&cell)) return number(*x);
     if (const std::string* t = std::get_if<std::string>(&cell)) return *t;
+    if (const bool* b = std::get_if<bool>(&cell)) return *b;
     return nullptr;
+}
+
+std::string cellText(const ReportCell& cell, int digits) {
+    if (const double* x = std::get_if<double>(&cell)) return formatSignificant(*x, digits);
+    if (const std::string* t = std::get_if<std::string>(&cell)) return *t;
+    if (const bool* b = std::get_if<bool>(&cell)) return *b ? "yes" : "no";
+    return "n/a";
 }
 
 std::string withUnit(const std::string& value, const std::string& unit) {
@@ -178,9 +186,9 @@ Report& Report::table(const std::string& key, std::vector<ReportColumn> columns,
             throw std::invalid_argument("Report::table '" + key + "': a row has " + std::to_string(row.size()) +
                                         " cells for " + std::to_string(columns.size()) + " columns");
         nlohmann::json o = nlohmann::json::object();
-        for (size_t c = 0; c < columns.size(); ++c) {
-            o[columns[c].key] = cellJson(row[c]);
-        }
+        for (size_t c = 0; c < columns.size(); ++c)
+            if (!columns[c].key.empty() && !std::holds_alternative<ReportOmit>(row[c]))
+                at(o, columns[c].key) = cellJson(row[c]);
         array.push_back(o);
     }
     if (!key.empty()) at(d_->json, key) = array;
@@ -201,7 +209,8 @@ Report& Report::jsonRows(const std::string& key, const std::vector<std::string>&
             throw std::invalid_argument("Report::jsonRows '" + key + "': a row has " + std::to_string(row.size()) +
                                         " cells for " + std::to_string(keys.size()) + " keys");
         nlohmann::json o = nlohmann::json::object();
-        for (size_t c = 0; c < keys.size(); ++c) o[keys[c]] = cellJson(row[c]);
+        for (size_t c = 0; c < keys.size(); ++c)
+            if (!std::holds_alternative<ReportOmit>(row[c])) at(o, keys[c]) = cellJson(row[c]);
         array.push_back(o);
     }
     at(d_->json, key) = array;
@@ -230,24 +239,19 @@ std::string Report::markdown(const std::string& resultsDir) const {
             }
             case Block::Table: {
                 if (!b.text.empty()) md << b.text << "\n\n";
+                std::vector<size_t> shown;  // the columns with a title
+                for (size_t c = 0; c < b.columns.size(); ++c)
+                    if (!b.columns[c].title.empty()) shown.push_back(c);
                 md << "|";
-                for (const ReportColumn& c : b.columns)
-                    md << " " << c.title << (c.unit.empty() ? "" : " (" + c.unit + ")") << " |";
+                for (size_t c : shown)
+                    md << " " << b.columns[c].title << (b.columns[c].unit.empty() ? "" : " (" + b.columns[c].unit + ")")
+                       << " |";
                 md << "\n|";
-                for (size_t c = 0; c < b.columns.size(); ++c) md << "---|";
+                for (size_t k = 0; k < shown.size(); ++k) md << "---|";
                 md << "\n";
                 for (const auto& row : b.rows) {
                     md << "|";
-                    for (size_t c = 0; c < row.size(); ++c) {
-                        std::string cell;
-                        if (const double* x = std::get_if<double>(&row[c]))
-                            cell = formatSignificant(*x, b.columns[c].significantDigits);
-                        else if (const std::string* t = std::get_if<std::string>(&row[c]))
-                            cell = *t;
-                        else
-                            cell = "n/a";
-                        md << " " << cell << " |";
-                    }
+                    for (size_t c : shown) md << " " << cellText(row[c], b.columns[c].significantDigits) << " |";
                     md << "\n";
                 }
                 md << "\n";

@@ -1,6 +1,6 @@
 #include "kneesim/LaxityReport.h"
 
-#include <nlohmann/json.hpp>
+#include "kneesim/Report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -35,9 +35,6 @@ const char* directionWord(LaxityTest t, int dir) {
         default:
             return "";
     }
-}
-nlohmann::json numberOrNull(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 }  // namespace
 
@@ -104,25 +101,43 @@ std::string verdictText(const BandCheck& c) {
     if (c.known && c.verdict == BandVerdict::InBand) v += " (listed as outside: update known_outside)";
     return v;
 }
-nlohmann::json bandJson(const BandCheck& c) {
-    nlohmann::json b;
-    if (!c.hasBand) return b;
-    b["mean"] = c.band.mean;
-    b["spread"] = c.band.spread;
-    b["lower"] = c.band.lower();
-    b["upper"] = c.band.upper();
-    b["interpolated"] = c.band.interpolated;
-    b["source"] = c.band.source;
-    return b;
+// The JSON-only columns of one band check under `prefix` (quantity, value,
+// band.{mean, spread, lower, upper, interpolated, source} when there is a
+// band, verdict, known_outside), and their cells.
+void addCheckColumns(std::vector<ReportColumn>& cols, const std::string& prefix) {
+    for (const char* k : {"quantity", "value", "band.mean", "band.spread", "band.lower", "band.upper",
+                          "band.interpolated", "band.source", "verdict", "known_outside"})
+        cols.push_back({prefix + k, "", "", 3});
 }
-nlohmann::json checkJson(const BandCheck& c) {
-    nlohmann::json j;
-    j["quantity"] = c.quantity;
-    j["value"] = numberOrNull(c.value);
-    j["band"] = bandJson(c);
-    j["verdict"] = c.hasBand ? nlohmann::json(bandVerdictName(c.verdict)) : nlohmann::json();
-    j["known_outside"] = c.known.has_value();
-    return j;
+void addCheckCells(std::vector<ReportCell>& row, const BandCheck& c) {
+    row.push_back(c.quantity);
+    row.push_back(c.value);
+    const auto band = [&](ReportCell v) { return c.hasBand ? v : ReportCell(ReportOmit{}); };
+    row.push_back(band(c.band.mean));
+    row.push_back(band(c.band.spread));
+    row.push_back(band(c.band.lower()));
+    row.push_back(band(c.band.upper()));
+    row.push_back(band(c.band.interpolated));
+    row.push_back(band(c.band.source));
+    row.push_back(c.hasBand ? ReportCell(std::string(bandVerdictName(c.verdict))) : ReportCell(std::monostate{}));
+    row.push_back(c.known.has_value());
+}
+// The same fields as JSON values of the report under `prefix`.
+void addCheckValues(Report& rep, const std::string& prefix, const BandCheck& c) {
+    rep.value(prefix + "quantity", c.quantity);
+    rep.value(prefix + "value", c.value);
+    if (c.hasBand) {
+        rep.value(prefix + "band.mean", c.band.mean);
+        rep.value(prefix + "band.spread", c.band.spread);
+        rep.value(prefix + "band.lower", c.band.lower());
+        rep.value(prefix + "band.upper", c.band.upper());
+        rep.value(prefix + "band.interpolated", c.band.interpolated);
+        rep.value(prefix + "band.source", c.band.source);
+        rep.value(prefix + "verdict", std::string(bandVerdictName(c.verdict)));
+    } else {
+        rep.value(prefix + "verdict", std::nan(""));  // null: no band to judge by
+    }
+    rep.value(prefix + "known_outside", c.known.has_value());
 }
 BandCheck coupledCheck(const LaxitySuiteResults& r, const LoadCurve& c) {
     const double coupled = c.steps.empty() || c.steps.back().load <= 0 ? NAN : c.steps.back().coupledRotation_deg;
@@ -148,24 +163,26 @@ std::vector<BandCheck> laxityBandChecks(const LaxitySuiteResults& r) {
 void writeLaxityReport(const LaxitySuiteResults& r, const std::string& outDir) {
     namespace fs = std::filesystem;
     fs::create_directories(outDir);
-    nlohmann::json j;
-    j["model"] = r.modelFile;
-    j["wall_seconds"] = r.wallSeconds;
-    j["study"] = r.studyFile;
-    j["notes"] = r.notes;
-    j["runs"] = r.runs;
-    j["failed_runs"] = r.failedRuns;
-    j["interrupted"] = r.outcome.interrupted;
-    std::ostringstream md;
-    md << std::fixed << std::setprecision(2);
-    md << "# Knee laxity suite\n\nModel: `" << r.modelFile << "`  \nWall time: " << r.wallSeconds << " s\n\n";
-    for (const auto& n : r.notes) md << "- " << n << "\n";
-    if (r.outcome.interrupted) md << "\n**INTERRUPTED:** the results below are the runs completed before the stop.\n";
+    Report rep;
+    rep.heading("Knee laxity suite");
+    rep.pathFact("model", "Model", r.modelFile);
+    rep.pathFact("study", "Study", r.studyFile);
+    rep.fact("wall_seconds", "Wall time", r.wallSeconds, "s", 3);
+    rep.value("notes", r.notes);
+    rep.value("runs", r.runs);
+    rep.value("failed_runs", r.failedRuns);
+    rep.value("interrupted", r.outcome.interrupted);
+    std::string notes;
+    for (const auto& n : r.notes) notes += (notes.empty() ? "- " : "\n- ") + n;
+    if (!notes.empty()) rep.paragraph(notes);
+    if (r.outcome.interrupted)
+        rep.paragraph("**INTERRUPTED:** the results below are the runs completed before the stop.");
     std::string removed;
     for (const auto& b : r.removedByConditions) removed += (removed.empty() ? "" : ", ") + b;
-    md << "\nConditions (seed Chapter 3): gravity off, " << (removed.empty() ? "no bundle" : removed)
-       << " removed, vastii passive, femur fixed; loads fixed in "
-          "the femur frame; displacements relative to the zero-load (neutral) equilibrium.\n";
+    rep.paragraph("Conditions (seed Chapter 3): gravity off, " +
+                  (removed.empty() ? std::string("no bundle") : removed) +
+                  " removed, vastii passive, femur fixed; loads fixed in the femur frame; displacements relative to "
+                  "the zero-load (neutral) equilibrium.");
 
     for (LaxityTest test : {LaxityTest::AnteriorPosterior, LaxityTest::InternalExternal, LaxityTest::VarusValgus}) {
         bool any = false;
@@ -173,75 +190,80 @@ void writeLaxityReport(const LaxitySuiteResults& r, const std::string& outDir) {
         if (!any) continue;
         loadTestTable(test, r).write(
             (fs::path(outDir) / (std::string("laxity_") + laxityTestName(test) + ".sto")).string());
-        auto [lu, du] = laxityUnits(test);
-        nlohmann::json jt = nlohmann::json::array();
+        const std::string du = laxityUnits(test).second;
         const bool ap = test == LaxityTest::AnteriorPosterior;
-        md << "\n## "
-           << (ap                                     ? "Anterior/posterior force"
-               : test == LaxityTest::InternalExternal ? "Internal/external torque"
-                                                      : "Varus/valgus torque")
-           << "\n\n| flexion (deg) | " << directionWord(test, +1) << " (" << du << ") | band | vs band | "
-           << "primary restraint | " << directionWord(test, -1) << " (" << du << ") | band | vs band | "
-           << "primary restraint | coupled rotation at + peak (deg) |"
-           << (ap ? " literature (+ internal) | vs band |" : "") << " converged |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|" << (ap ? "---|---|" : "") << "---|\n";
+        std::vector<ReportColumn> cols = {
+            {"flexion_deg", "flexion", "deg", 3}, {"ok", "", "", 3}, {"converged", "", "", 3}, {"failure", "", "", 3}};
+        for (int dir : {+1, -1}) {
+            const std::string d = directionWord(test, dir);
+            cols.push_back({d + ".displacement_" + du, d, du, 3});
+            cols.push_back({"", "band", "", 3});
+            cols.push_back({"", "vs band", "", 3});
+            cols.push_back({d + ".primary_restraint", "primary restraint", "", 3});
+            addCheckColumns(cols, d + ".literature.");
+        }
+        cols.push_back({"coupled_rotation_at_positive_peak_deg", "coupled rotation at + peak", "deg", 3});
+        if (ap) {
+            cols.push_back({"", "literature (+ internal)", "", 3});
+            cols.push_back({"", "vs band", "", 3});
+            addCheckColumns(cols, "coupled_rotation.");
+            cols.push_back({"coupled_rotation.literature_sign", "", "", 3});
+        }
+        cols.push_back({"", "converged", "", 3});
+        std::vector<std::vector<ReportCell>> rows;
         for (const auto& c : r.curves) {
             if (c.test != test) continue;
-            nlohmann::json e;
-            e["flexion_deg"] = c.flexion_deg;
-            e["ok"] = c.ok;  // kept for readers of earlier summaries: "converged"
-            e["converged"] = c.ok;
-            if (!c.ok) e["failure"] = c.failure;
-            md << "| " << fmt2(c.flexion_deg);
+            // "ok" is kept for readers of earlier summaries: "converged".
+            std::vector<ReportCell> row = {c.flexion_deg, c.ok, c.ok,
+                                           c.ok ? ReportCell(ReportOmit{}) : ReportCell(c.failure)};
             for (int dir : {+1, -1}) {
                 const BandCheck chk = checkAgainstBand(r.literature, laxityQuantityName(laxityTestName(test), dir),
                                                        c.flexion_deg, displacementAlongLoad(c, dir));
-                nlohmann::json d;
-                d["displacement_" + du] = numberOrNull(c.peakDisplacement(dir));
-                d["primary_restraint"] = c.primaryRestraint(dir, r.bundles);
-                d["literature"] = checkJson(chk);
-                e[directionWord(test, dir)] = d;
-                md << " | " << fmt2(c.peakDisplacement(dir)) << " | " << bandText(chk, dir) << " | " << verdictText(chk)
-                   << " | " << c.primaryRestraint(dir, r.bundles);
+                row.push_back(c.peakDisplacement(dir));
+                row.push_back(bandText(chk, dir));
+                row.push_back(verdictText(chk));
+                row.push_back(c.primaryRestraint(dir, r.bundles));
+                addCheckCells(row, chk);
             }
-            double coupled = c.steps.empty() ? NAN : c.steps.back().coupledRotation_deg;
-            e["coupled_rotation_at_positive_peak_deg"] = numberOrNull(coupled);
-            md << " | " << fmt2(coupled);
+            row.push_back(c.steps.empty() ? NAN : c.steps.back().coupledRotation_deg);
             if (ap) {
                 const BandCheck chk = coupledCheck(r, c);
-                nlohmann::json cj = checkJson(chk);
-                cj["literature_sign"] = "internal";
-                e["coupled_rotation"] = cj;
-                md << " | " << bandText(chk, +1) << " | " << verdictText(chk);
+                row.push_back(bandText(chk, +1));
+                row.push_back(verdictText(chk));
+                addCheckCells(row, chk);
+                row.push_back(std::string("internal"));
             }
-            md << " | " << (c.ok ? "yes" : "NO: " + c.failure) << " |\n";
-            jt.push_back(e);
+            row.push_back(c.ok ? std::string("yes") : "NO: " + c.failure);
+            rows.push_back(std::move(row));
         }
-        j[laxityTestName(test)] = jt;
+        rep.heading(ap                                     ? "Anterior/posterior force"
+                    : test == LaxityTest::InternalExternal ? "Internal/external torque"
+                                                           : "Varus/valgus torque",
+                    2);
+        rep.table(laxityTestName(test), std::move(cols), std::move(rows));
     }
     if (r.ranPassive) {
         const PassiveFlexionResult& p = r.passive;
         if (p.table.numRows() > 0) p.table.write((fs::path(outDir) / "passive_flexion.sto").string());
-        nlohmann::json jp;
-        jp["ok"] = p.ok;
-        if (!p.ok) jp["failure"] = p.failure;
-        jp["max_strain"] = p.maxStrain;
-        jp["max_strain_bundle"] = p.maxStrainBundle;
-        jp["max_strain_flexion_deg"] = p.maxStrainFlexion_deg;
-        jp["acl_tracked_attachment"] = p.aclPointBundle;
-        jp["method"] = p.method;
+        rep.value("passive.ok", p.ok);
+        if (!p.ok) rep.value("passive.failure", p.failure);
+        rep.value("passive.max_strain", p.maxStrain);
+        rep.value("passive.max_strain_bundle", p.maxStrainBundle);
+        rep.value("passive.max_strain_flexion_deg", p.maxStrainFlexion_deg);
+        rep.value("passive.acl_tracked_attachment", p.aclPointBundle);
+        rep.value("passive.method", p.method);
         const BandCheck strain =
             checkAgainstBand(r.literature, kPassiveMaxStrain, r.passiveMaxFlexion_deg, p.maxStrain);
-        if (p.ok) jp["max_strain_literature"] = checkJson(strain);
-        j["passive"] = jp;
-        md << "\n## Passive flexion\n\n"
-           << (p.ok ? "" : "FAILED: " + p.failure + "\n\n") << (p.method.empty() ? "" : "Path: " + p.method + ". ")
-           << "Maximum strain " << 100 * p.maxStrain << " % in " << p.maxStrainBundle << " at "
-           << p.maxStrainFlexion_deg << " deg flexion (seed: 12 % in pPCL"
-           << (p.ok && strain.hasBand ? "; band " + fmt2(100 * strain.band.lower()) + " .. " +
-                                            fmt2(100 * strain.band.upper()) + " %: " + verdictText(strain)
-                                      : std::string())
-           << "). Tracked ACL point: tibial attachment of " << p.aclPointBundle << ".\n";
+        if (p.ok) addCheckValues(rep, "passive.max_strain_literature.", strain);
+        rep.heading("Passive flexion", 2);
+        rep.paragraph((p.ok ? "" : "FAILED: " + p.failure + "\n\n") +
+                      (p.method.empty() ? std::string() : "Path: " + p.method + ". ") + "Maximum strain " +
+                      formatSignificant(100 * p.maxStrain, 3) + " % in " + p.maxStrainBundle + " at " +
+                      formatSignificant(p.maxStrainFlexion_deg, 3) + " deg flexion (seed: 12 % in pPCL" +
+                      (p.ok && strain.hasBand ? "; band " + fmt2(100 * strain.band.lower()) + " .. " +
+                                                    fmt2(100 * strain.band.upper()) + " %: " + verdictText(strain)
+                                              : std::string()) +
+                      "). Tracked ACL point: tibial attachment of " + p.aclPointBundle + ".");
     }
     const std::vector<BandCheck> checks = laxityBandChecks(r);
     int outside = 0, stale = 0;
@@ -249,18 +271,19 @@ void writeLaxityReport(const LaxitySuiteResults& r, const std::string& outDir) {
         outside += c.hasBand && c.verdict != BandVerdict::InBand;
         stale += c.hasBand && !c.listingHolds();
     }
-    j["literature"] = r.literature.file;
-    j["outside_band"] = outside;
-    j["known_outside_list_stale"] = stale;
-    md << "\n## Against the literature\n\nBands of intact cadaver knees: `" << r.literature.file
-       << "` (each band's source there; a knee with bundles removed is still compared with the intact bands). "
-       << outside << " of " << checks.size() << " values outside their band; " << stale
-       << " differ from its known_outside list"
-       << (stale ? " (update it: the list below is this run's, ready to paste)" : "") << ".\n";
+    rep.value("literature", r.literature.file);
+    rep.value("outside_band", outside);
+    rep.value("known_outside_list_stale", stale);
+    rep.heading("Against the literature", 2);
+    rep.paragraph("Bands of intact cadaver knees: `" + displayPath(r.literature.file, outDir) +
+                  "` (each band's source there; a knee with bundles removed is still compared with the intact "
+                  "bands). " +
+                  std::to_string(outside) + " of " + std::to_string(checks.size()) + " values outside their band; " +
+                  std::to_string(stale) + " differ from its known_outside list" +
+                  (stale ? " (update it: the list below is this run's, ready to paste)" : "") + ".");
     const std::string paste = knownOutsideToml(checks);
-    if (!paste.empty()) md << "\n```toml\n" << paste << "```\n";
-    writeTextFileAtomically((fs::path(outDir) / "summary.json").string(), j.dump(2) + "\n");
-    writeTextFileAtomically((fs::path(outDir) / "summary.md").string(), md.str());
+    if (!paste.empty()) rep.paragraph("```toml\n" + paste + "```");
+    rep.write(outDir);
 }
 
 }  // namespace kneesim

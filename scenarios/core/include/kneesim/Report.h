@@ -29,13 +29,21 @@ std::string formatSignificant(double v, int digits);
 /// `resultsDir`; the path as given when neither applies.
 std::string displayPath(const std::string& path, const std::string& resultsDir);
 
-/// A table cell: a number (shown to its column's digits), a text, or nothing.
-using ReportCell = std::variant<std::monostate, double, std::string>;
+/// A cell left out of its row's JSON object altogether (e.g. a band that does
+/// not exist; "n/a" in Markdown), where std::monostate writes null.
+struct ReportOmit {};
 
+/// A table cell: a number (shown to its column's digits), a text, a yes/no,
+/// nothing measured (null), or nothing at all (ReportOmit).
+using ReportCell = std::variant<std::monostate, double, std::string, bool, ReportOmit>;
+
+/// A column: `key` names it in the JSON row objects (dotted keys nest inside
+/// the row; empty: Markdown only), `title` heads it in Markdown (the unit
+/// appended in parentheses; empty: JSON only).
 struct ReportColumn {
-    std::string key;    ///< JSON key of the row objects
-    std::string title;  ///< Markdown header (the unit is appended in parentheses)
-    std::string unit;   ///< "" for none
+    std::string key;
+    std::string title;
+    std::string unit;  ///< "" for none
     int significantDigits = 3;
 };
 
