@@ -254,67 +254,72 @@ LoadingComparison compareLoading(const LoadingStudy& study, const LoadingConditi
 void writeLoadingComparison(const LoadingStudy& study, const LoadingComparison& cmp,
                             const std::vector<const LoadingConditionResult*>& runs, const std::string& dir) {
     fs::create_directories(dir);
-    nlohmann::json js;
-    js["study"] = study.studyFile;
-    js["model"] = study.flexion.modelFile;
-    js["baseline"] = cmp.baseline;
-    js["contrast"] = cmp.contrast;
-    std::ostringstream md;
-    md << "# Loading study: " << cmp.contrast << " minus " << cmp.baseline << "\n\nModel: `" << study.flexion.modelFile
-       << "`  \nStudy: `" << study.studyFile << "`  \nAnalysed from t = " << study.analysis.from_s << " s; extended "
-       << study.analysis.extendedBand_deg[0] << "-" << study.analysis.extendedBand_deg[1] << " deg, flexed "
-       << study.analysis.flexedBand_deg[0] << "-" << study.analysis.flexedBand_deg[1]
-       << " deg of flexion; kinematics low-passed at " << study.analysis.lowPass_Hz << " Hz (order "
-       << study.analysis.filterOrder << ", zero lag)\n\n";
-    md << "| condition | simulated (s) | wall (s) | wall-s per simulated s | CPU-s per simulated s (CMC windows) | "
-          "outcome |\n|---|---|---|---|---|---|\n";
-    js["runs"] = nlohmann::json::array();
+    const LoadingAnalysisOptions& an = study.analysis;
+    Report rep;
+    rep.heading("Loading study: " + cmp.contrast + " minus " + cmp.baseline);
+    rep.pathFact("model", "Model", study.flexion.modelFile);
+    rep.pathFact("study", "Study", study.studyFile);
+    rep.value("baseline", cmp.baseline);
+    rep.value("contrast", cmp.contrast);
+    rep.paragraph("Analysed from t = " + formatSignificant(an.from_s, 3) + " s; extended " +
+                  formatSignificant(an.extendedBand_deg[0], 3) + "-" + formatSignificant(an.extendedBand_deg[1], 3) +
+                  " deg, flexed " + formatSignificant(an.flexedBand_deg[0], 3) + "-" +
+                  formatSignificant(an.flexedBand_deg[1], 3) + " deg of flexion; kinematics low-passed at " +
+                  formatSignificant(an.lowPass_Hz, 3) + " Hz (order " + std::to_string(an.filterOrder) + ", zero lag)");
+    std::vector<std::vector<ReportCell>> runRows;
     for (const LoadingConditionResult* r : runs) {
         const double perSim = r->run.simulated_s > 0 ? r->run.wall_s / r->run.simulated_s : kNaN;
+        const double cpuPerSim = r->run.simulated_s > 0 ? r->cpuInWindows_s / r->run.simulated_s : kNaN;
         const std::string outcome = r->run.outcome.failed        ? "failed: " + r->run.outcome.failure.cause
                                     : r->run.outcome.interrupted ? "interrupted"
                                                                  : "completed";
-        const double cpuPerSim = r->run.simulated_s > 0 ? r->cpuInWindows_s / r->run.simulated_s : kNaN;
-        md << "| " << r->condition << " | " << fmt(r->run.simulated_s) << " | " << fmt(r->run.wall_s, 1) << " | "
-           << fmt(perSim) << " | " << fmt(cpuPerSim) << " | " << outcome << " |\n";
-        js["runs"].push_back({{"condition", r->condition},
-                              {"simulated_s", r->run.simulated_s},
-                              {"wall_s", r->run.wall_s},
-                              {"wall_s_per_simulated_s", num(perSim)},
-                              {"cpu_s_per_simulated_s", num(cpuPerSim)},
-                              {"outcome", outcome}});
+        runRows.push_back({r->condition, r->run.simulated_s, r->run.wall_s, perSim, cpuPerSim, outcome});
     }
-    md << "\n| quantity | seed model | seed in vivo | kneesim |\n|---|---|---|---|\n";
-    js["comparison"] = nlohmann::json::array();
+    rep.table("runs",
+              {{"condition", "condition", "", 3},
+               {"simulated_s", "simulated", "s", 4},
+               {"wall_s", "wall", "s", 3},
+               {"wall_s_per_simulated_s", "wall-s per simulated s", "", 3},
+               {"cpu_s_per_simulated_s", "CPU-s per simulated s (CMC windows)", "", 3},
+               {"outcome", "outcome", "", 3}},
+              std::move(runRows));
+    std::vector<std::vector<ReportCell>> rows;
     for (const LoadingComparisonRow& r : cmp.rows) {
         const auto ref = study.reference.find(r.key);
         const std::string model = ref == study.reference.end() ? "" : ref->second.first;
         const std::string vivo = ref == study.reference.end() ? "" : ref->second.second;
-        md << "| " << r.quantity << " (" << r.unit << ") | " << model << " | " << vivo << " | " << fmt(r.kneesim)
-           << " |\n";
-        js["comparison"].push_back({{"key", r.key},
-                                    {"quantity", r.quantity},
-                                    {"unit", r.unit},
-                                    {"seed_model", model},
-                                    {"seed_in_vivo", vivo},
-                                    {"kneesim", num(r.kneesim)}});
+        rows.push_back({r.key, r.quantity, r.unit, r.quantity + " (" + r.unit + ")", model, vivo, r.kneesim});
     }
-    md << "\n| seed finding | kneesim | agrees |\n|---|---|---|\n";
-    js["checks"] = nlohmann::json::array();
-    for (const LoadingCheck& c : cmp.checks) {
-        md << "| " << c.finding << " | " << c.measured << " | " << (c.passed ? "yes" : "**no**") << " |\n";
-        js["checks"].push_back({{"finding", c.finding}, {"measured", c.measured}, {"passed", c.passed}});
+    rep.table("comparison",
+              {{"key", "", "", 3},
+               {"quantity", "", "", 3},
+               {"unit", "", "", 3},
+               {"", "quantity", "", 3},
+               {"seed_model", "seed model", "", 3},
+               {"seed_in_vivo", "seed in vivo", "", 3},
+               {"kneesim", "kneesim", "", 3}},
+              std::move(rows));
+    std::vector<std::vector<ReportCell>> checks;
+    for (const LoadingCheck& c : cmp.checks)
+        checks.push_back({c.finding, c.measured, c.passed, std::string(c.passed ? "yes" : "**no**")});
+    rep.table("checks",
+              {{"finding", "seed finding", "", 3},
+               {"measured", "kneesim", "", 3},
+               {"passed", "", "", 3},
+               {"", "agrees", "", 3}},
+              std::move(checks));
+    std::string figures;
+    std::vector<std::vector<ReportCell>> figureRows;
+    for (size_t i = 0; i < study.figures.size(); ++i) {
+        figures += (i ? ", " : " ") + study.figures[i].file + " (seed " + study.figures[i].seedFigure + ")";
+        figureRows.push_back({study.figures[i].file, study.figures[i].seedFigure});
     }
-    md << "\nPer condition: `<condition>/` holds the CMC tables, filtered_kinematics.sto, helical_axes.sto and its "
-          "summary. Figures:";
-    for (size_t i = 0; i < study.figures.size(); ++i)
-        md << (i ? ", " : " ") << study.figures[i].file << " (seed " << study.figures[i].seedFigure << ")";
-    md << ".\n";
-    js["figures"] = nlohmann::json::array();
-    for (const LoadingFigure& g : study.figures)
-        js["figures"].push_back({{"file", g.file}, {"seed_figure", g.seedFigure}});
-    writeTextFileAtomically((fs::path(dir) / "summary.md").string(), md.str());
-    writeTextFileAtomically((fs::path(dir) / "summary.json").string(), js.dump(2) + "\n");
+    rep.jsonRows("figures", {"file", "seed_figure"}, figureRows);
+    rep.paragraph(
+        "Per condition: `<condition>/` holds the CMC tables, filtered_kinematics.sto, helical_axes.sto and "
+        "its summary. Figures:" +
+        figures + ".");
+    rep.write(dir);
 }
 
 std::optional<LoadingComparison> compareAndWriteLoading(const LoadingStudy& study,
