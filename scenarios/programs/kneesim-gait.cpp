@@ -119,10 +119,10 @@ void runWorkers(program::ProgramRun& run, const CommandLine& cl, const GaitStudy
                                              c.configuration,
                                              "--knee-case",
                                              "--cycle-fraction",
-                                             std::to_string(cl.cycleFraction),
+                                             program::exactNumberArgument(cl.cycleFraction),
                                              "--out",
                                              folder.string()};
-            if (cl.duration_s > 0) argv.insert(argv.end(), {"--duration", std::to_string(cl.duration_s)});
+            if (cl.duration_s > 0) argv.insert(argv.end(), {"--duration", program::exactNumberArgument(cl.duration_s)});
             for (const auto& [opt, v] :
                  {std::pair{"--ik", cl.ik}, std::pair{"--grf", cl.grf}, std::pair{"--external-loads", cl.externalLoads},
                   std::pair{"--mapping", cl.mapping}})

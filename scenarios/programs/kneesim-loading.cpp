@@ -153,7 +153,7 @@ void runSensitivity(program::ProgramRun& run, const LoadingStudy& st, const Comm
                                              c.configuration,
                                              "--sweep-case",
                                              "--duration",
-                                             std::to_string(duration),
+                                             program::exactNumberArgument(duration),
                                              "--out",
                                              folder.string()};
             for (const std::string& o : c.modelOverrides) argv.insert(argv.end(), {"--set", o});

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 using namespace kneesim::program;
 
 TEST(NumericOption, NaNAndInfinitiesAreRefusedWhereCLI11sRangeAcceptsNaN) {
@@ -51,4 +53,16 @@ TEST(NumericOption, ACommandLineWithNaNFailsToParseNamingTheOption) {
         EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << e.what();
     }
     EXPECT_EQ(duration_s, 4);  // untouched
+}
+
+TEST(NumericOption, AWorkersOptionValueReadsBackExactly) {
+    // The gait and loading parents pass --duration / --cycle-fraction to their
+    // workers as text: it must parse back to the same double, and pass the
+    // option's own check (std::to_string gave 0.333333 for 1/3).
+    for (double v : {1.0 / 3.0, 0.1, 0.7123456789012345, 1e-2, 600.0, 2.0 / 3.0 * 1e-3}) {
+        const std::string text = exactNumberArgument(v);
+        EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+        EXPECT_EQ(checkFiniteNumber(text, 0, 1e3), "") << text;
+    }
+    EXPECT_EQ(exactNumberArgument(0.25), "0.25");  // no trailing digits where none are needed
 }

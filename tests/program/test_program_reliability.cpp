@@ -268,3 +268,20 @@ TEST(ProgramReliability, SigtermDuringTheLaxitySuiteWritesTheTestsDone) {
     EXPECT_TRUE(fs::exists(got / "passive_flexion.sto"));  // the test finished before the signal
     EXPECT_EQ(log.find("[22/22] done"), std::string::npos) << "the suite ran to the end: " << log;
 }
+
+TEST(ProgramReliability, GaitWorkersRunTheSameSpanAsOneProcess) {
+    // --cycle-fraction reaches the workers exactly (it went through
+    // std::to_string's six decimals, so --jobs 2 ended at another time).
+    const fs::path dir = freshFolder("gait_jobs");
+    std::vector<std::string> common = {"--knees", "intact,kinematic", "--cycle-fraction", "0.1234567891", "--no-plots"};
+    auto run = [&](const std::string& jobs, const fs::path& out) {
+        std::vector<std::string> args = common;
+        args.insert(args.end(), {"--jobs", jobs, "--out", out.string()});
+        return test::runProgram("kneesim-gait", args, (dir / ("jobs" + jobs + ".log")).string());
+    };
+    const test::ProgramResult one = run("1", dir / "one"), two = run("2", dir / "two");
+    ASSERT_EQ(one.exitCode, 0) << one.output;
+    ASSERT_EQ(two.exitCode, 0) << two.output;
+    for (const char* knee : {"intact", "kinematic"})
+        EXPECT_EQ(readFile(dir / "one" / knee / "states.sto"), readFile(dir / "two" / knee / "states.sto")) << knee;
+}

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -40,6 +41,12 @@ CLI::Validator FinitePositive(double max) {
 CLI::Validator FiniteNonNegative(double max) {
     return CLI::Validator([max](std::string& s) { return checkFiniteNumber(s, 0.0, max); }, "FINITE >= 0",
                           "FiniteNonNegative");
+}
+
+std::string exactNumberArgument(double value) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", value);
+    return b;
 }
 
 }  // namespace kneesim::program

@@ -20,6 +20,12 @@ CLI::Validator FinitePositive(double max = std::numeric_limits<double>::max());
 /// Finite and within [0, max].
 CLI::Validator FiniteNonNegative(double max = std::numeric_limits<double>::max());
 
+/// A number as an option value a worker process reads back exactly (17
+/// significant digits, "%.17g"): std::to_string's six decimals gave workers a
+/// rounded --duration or --cycle-fraction, so a run with worker processes ended
+/// at another time than the same run in one process.
+std::string exactNumberArgument(double value);
+
 /// The check behind the validators: "" if `text` is a finite number in the
 /// bounds (lowOpen: min itself excluded), otherwise what is wrong.
 std::string checkFiniteNumber(const std::string& text, double min, double max, bool lowOpen = false);
