@@ -174,6 +174,46 @@ TEST(ExternalLoadsFile, MalformedFilesAreLocatedErrors) {
     }
 }
 
+TEST(ExternalLoadsFile, AMisspeltPropertyOrAPlateReadTwiceIsRefused) {
+    // A misspelt property was ignored and its default (ground) taken; two
+    // entries reading the same columns onto one foot applied that GRF twice.
+    const std::string fp1 =
+        "<ExternalForce name=\"FP1\"><applied_to_body>calcn_r</applied_to_body>"
+        "<force_identifier>f1_v</force_identifier><point_identifier>f1_p</point_identifier></ExternalForce>\n";
+    {
+        const InputError e =
+            parseError(wrap("<ExternalForce name=\"FP1\">\n<applied_to_body>calcn_r</applied_to_body>\n"
+                            "<point_expresed_in_body>calcn_r</point_expresed_in_body>\n"
+                            "<force_identifier>f1_v</force_identifier></ExternalForce>\n"));
+        EXPECT_EQ(e.location(), "line 7: <point_expresed_in_body>") << e.what();
+        EXPECT_NE(e.problem().find("not a property of ExternalForce 'FP1'"), std::string::npos) << e.what();
+    }
+    {
+        const std::string again =
+            "<ExternalForce name=\"FP1_copy\"><applied_to_body>calcn_r</applied_to_body>"
+            "<force_identifier>f1_v</force_identifier><point_identifier>f1_p</point_identifier></ExternalForce>\n";
+        const InputError e = parseError(wrap(fp1 + again));
+        EXPECT_EQ(e.location(), "line 6: ExternalForce 'FP1_copy'") << e.what();
+        EXPECT_NE(e.problem().find("a second time (ExternalForce 'FP1' at line 5"), std::string::npos) << e.what();
+    }
+    // The same columns on the other foot, and comments, stay allowed.
+    const std::string left =
+        "<ExternalForce name=\"FP2\"><!-- the left foot --><applied_to_body>calcn_l</applied_to_body>"
+        "<force_identifier>f1_v</force_identifier><appliesForce>true</appliesForce></ExternalForce>\n";
+    EXPECT_EQ(parseExternalLoads(wrap(fp1 + left), "x.xml").forces.size(), 2u);
+}
+
+TEST(ExternalLoadsFile, LineNumbersOfALargeFileAreThoseOfTheText) {
+    // Every entry's line from the one line index (linear in the file's size).
+    std::string forces;
+    for (int i = 0; i < 3000; ++i)
+        forces += "<ExternalForce name=\"F" + std::to_string(i) + "\">\n<applied_to_body>b" + std::to_string(i) +
+                  "</applied_to_body>\n<force_identifier>f_v</force_identifier>\n</ExternalForce>\n";
+    const ExternalLoadsFile f = parseExternalLoads(wrap(forces), "big.xml");
+    ASSERT_EQ(f.forces.size(), 3000u);
+    for (int i : {0, 1, 1234, 2999}) EXPECT_EQ(f.forces[size_t(i)].line, 5 + 4 * i) << i;
+}
+
 // The text entry point never fails other than with an InputError, whatever
 // the bytes: every truncation of the real file, and byte flips with a fixed
 // seed (a deterministic stand-in for a fuzzer run).

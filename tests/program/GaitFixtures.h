@@ -7,6 +7,8 @@
 //   gait_ik_nan.mot               knee_flex_r is nan at 1.5 s (inside the cycle)
 //   gait_mapping_no_knee.toml     the mapping without its knee_flex_r -> knee_flexion entry
 //   gait_ext_loads_torso.xml      an entry FP4 on 'torso', a body neither mapped nor ignored
+//   gait_ext_loads_twice.xml      FP2's columns on calcn_r a second time (FP2b): the GRF would count twice
+//   gait_ext_loads_typo.xml       FP1 with <point_expresed_in_body> (misspelt; its default was taken)
 #include "TestFolder.h"
 
 #include <filesystem>
@@ -100,6 +102,23 @@ inline void writeGaitFixtures(const std::filesystem::path& f, const std::filesys
     if (d != std::string::npos)
         xml.replace(d, 42, "<datafile>" + (gait / "overground_17_grf.mot").string() + "</datafile>");
     writeFile(f / "gait_ext_loads_torso.xml", xml);
+    // The plain trial's entries with the datafile made absolute, then one defect each.
+    std::string plain = readFile(gait / "overground_17_ext_loads.xml");
+    const size_t e = plain.find("<datafile>overground_17_grf.mot</datafile>");
+    if (e != std::string::npos)
+        plain.replace(e, 42, "<datafile>" + (gait / "overground_17_grf.mot").string() + "</datafile>");
+    std::string twice = plain;
+    const size_t o = twice.find("<objects>");
+    if (o != std::string::npos)
+        twice.insert(o + 9,
+                     "\n<ExternalForce name=\"FP2b\"><applied_to_body>calcn_r</applied_to_body>"
+                     "<force_identifier>ground_force_2_v</force_identifier>"
+                     "<point_identifier>ground_force_2_p</point_identifier></ExternalForce>");
+    writeFile(f / "gait_ext_loads_twice.xml", twice);
+    std::string typo = plain;
+    const size_t p = typo.find("<point_expressed_in_body>ground</point_expressed_in_body>");
+    if (p != std::string::npos) typo.replace(p, 57, "<point_expresed_in_body>ground</point_expresed_in_body>");
+    writeFile(f / "gait_ext_loads_typo.xml", typo);
 }
 
 }  // namespace kneesim::test

@@ -11,18 +11,40 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
+#include <vector>
 
 namespace kneesim {
 namespace {
 
-// 1-based line of a byte offset in the text (pugixml reports offsets).
-int lineAt(const std::string& text, std::ptrdiff_t offset) {
-    if (offset < 0) return 0;
-    const auto end = text.begin() + std::min<std::ptrdiff_t>(offset, std::ptrdiff_t(text.size()));
-    return 1 + int(std::count(text.begin(), end, '\n'));
-}
+// Where each line starts, found once: a line number is then a binary search
+// (counting newlines from the start for every element made reading a large
+// file quadratic in its size).
+class LineIndex {
+public:
+    explicit LineIndex(const std::string& text) {
+        for (size_t i = 0; i < text.size(); ++i)
+            if (text[i] == '\n') newlines_.push_back(std::ptrdiff_t(i));
+    }
+    /// 1-based line of a byte offset (pugixml reports offsets); 0 for none.
+    int lineAt(std::ptrdiff_t offset) const {
+        if (offset < 0) return 0;
+        return 1 + int(std::lower_bound(newlines_.begin(), newlines_.end(), offset) - newlines_.begin());
+    }
+
+private:
+    std::vector<std::ptrdiff_t> newlines_;  // byte offsets of '\n'
+};
+
+// The children an OpenSim 4 ExternalForce may have (its properties, and the
+// Force base's appliesForce / OpenSim 3's isDisabled). Anything else is a typo
+// that OpenSim would refuse too, never a default silently taken.
+constexpr const char* kExternalForceChildren[] = {
+    "applied_to_body",  "force_expressed_in_body", "point_expressed_in_body", "force_identifier",
+    "point_identifier", "torque_identifier",       "data_source_name",        "appliesForce",
+    "isDisabled"};
 
 std::string trimmed(const std::string& s) {
     const auto notSpace = [](unsigned char c) { return !std::isspace(c); };
@@ -38,19 +60,20 @@ std::string childText(const pugi::xml_node& node, const char* name) {
 
 class Parser {
 public:
-    Parser(const std::string& text, std::string origin) : text_(text), origin_(std::move(origin)) {}
+    Parser(const std::string& text, std::string origin) : text_(text), lines_(text), origin_(std::move(origin)) {}
 
     ExternalLoadsFile parse() {
         pugi::xml_document doc;
         const pugi::xml_parse_result r = doc.load_buffer(text_.data(), text_.size());
         if (!r)
-            throw InputError(origin_, "line " + std::to_string(lineAt(text_, r.offset)),
+            throw InputError(origin_, "line " + std::to_string(lines_.lineAt(r.offset)),
                              std::string("not an XML document (") + r.description() +
                                  "); expected an OpenSim ExternalLoads .xml file");
         const pugi::xml_node loads = findExternalLoads(doc);
         ExternalLoadsFile f;
         f.source = origin_;
         std::map<std::string, int> lineOfName;
+        std::map<std::pair<std::string, std::string>, size_t> plateOf;  // (body, force columns) -> entry
         for (const pugi::xml_node& node : loads.child("objects").children("ExternalForce")) {
             ExternalForceEntry e = entry(node);
             const auto [it, isNew] = lineOfName.emplace(e.name, e.line);
@@ -58,6 +81,17 @@ public:
                 throw InputError(origin_, where(node, e.name),
                                  "a second ExternalForce named '" + e.name + "' (the first is at line " +
                                      std::to_string(it->second) + "); names must be unique");
+            // Two entries reading the same force columns onto one body apply
+            // that plate's load twice.
+            const auto [first, isNewPlate] =
+                plateOf.emplace(std::pair{e.appliedToBody, e.forceIdentifier}, f.forces.size());
+            if (!isNewPlate) {
+                const ExternalForceEntry& other = f.forces[first->second];
+                throw InputError(origin_, where(node, e.name),
+                                 "applies the force columns '" + e.forceIdentifier + "' to '" + e.appliedToBody +
+                                     "' a second time (ExternalForce '" + other.name + "' at line " +
+                                     std::to_string(other.line) + " already does): the load would count twice");
+            }
             f.forces.push_back(std::move(e));
         }
         // ExternalForce elements outside <objects> would be ignored by OpenSim too;
@@ -95,6 +129,16 @@ private:
         if (e.name.empty())
             throw InputError(origin_, where(node, ""),
                              "an ExternalForce without a name attribute (expected name=\"...\")");
+        for (const pugi::xml_node& child : node.children()) {
+            if (child.type() != pugi::node_element) continue;
+            const std::string n = child.name();
+            if (std::none_of(std::begin(kExternalForceChildren), std::end(kExternalForceChildren),
+                             [&](const char* k) { return n == k; }))
+                throw InputError(origin_, "line " + std::to_string(line(child)) + ": <" + n + ">",
+                                 "not a property of ExternalForce '" + e.name +
+                                     "' (expected applied_to_body, force_expressed_in_body, point_expressed_in_body, "
+                                     "force_identifier, point_identifier, torque_identifier or data_source_name)");
+        }
         e.appliedToBody = childText(node, "applied_to_body");
         if (e.appliedToBody.empty())
             throw InputError(origin_, where(node, e.name),
@@ -126,12 +170,13 @@ private:
         return v;
     }
 
-    int line(const pugi::xml_node& node) const { return lineAt(text_, node.offset_debug()); }
+    int line(const pugi::xml_node& node) const { return lines_.lineAt(node.offset_debug()); }
     std::string where(const pugi::xml_node& node, const std::string& name) const {
         return "line " + std::to_string(line(node)) + ": ExternalForce" + (name.empty() ? "" : " '" + name + "'");
     }
 
     const std::string& text_;
+    LineIndex lines_;
     std::string origin_;
 };
 
