@@ -1,4 +1,5 @@
 #include "kneesim/CsvTable.h"
+#include "kneesim/DecimalNumber.h"
 
 #include "kneesim/InputError.h"
 
@@ -62,12 +63,11 @@ CsvTable readCsvTable(const std::string& path) {
                 "expected " + std::to_string(t.columns.size()) + " values, found " + std::to_string(cells.size()));
         std::vector<double> row;
         for (size_t i = 0; i < cells.size(); ++i) {
-            char* end = nullptr;
-            double v = std::strtod(cells[i].c_str(), &end);
-            if (cells[i].empty() || *end != '\0' || !std::isfinite(v))
+            const DecimalNumber v = parseDecimal(cells[i]);
+            if (!v.ok() || !std::isfinite(v.value))
                 throw InputError(path, "line " + std::to_string(lineNo) + ", column '" + t.columns[i] + "'",
-                                 "expected a finite number, found '" + cells[i] + "'");
-            row.push_back(v);
+                                 "expected a finite decimal number, found '" + cells[i] + "'");
+            row.push_back(v.value);
         }
         t.rows.push_back(std::move(row));
     }

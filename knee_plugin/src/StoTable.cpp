@@ -1,4 +1,5 @@
 #include "kneesim/StoTable.h"
+#include "kneesim/DecimalNumber.h"
 
 #include "kneesim/InputError.h"
 
@@ -105,11 +106,11 @@ StoTable readStoFile(const std::string& path, NonFiniteValues nonFinite) {
         std::string tok;
         std::vector<double> row;
         while (ls >> tok) {
-            char* end = nullptr;
-            double v = std::strtod(tok.c_str(), &end);
-            if (*end != '\0')
+            const DecimalNumber v = parseDecimal(tok);
+            if (v.problem == DecimalNumber::Problem::NotANumber)
                 throw InputError(path, "line " + std::to_string(lineNo), "expected a number, found '" + tok + "'");
-            row.push_back(v);
+            if (!v.ok()) throw InputError(path, "line " + std::to_string(lineNo), v.explain(tok));
+            row.push_back(v.value);
         }
         if (row.size() != labels.size())
             throw InputError(

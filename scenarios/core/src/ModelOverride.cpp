@@ -1,4 +1,5 @@
 #include "kneesim/ModelOverride.h"
+#include "kneesim/DecimalNumber.h"
 
 #include "kneesim/InputError.h"
 #include "kneesim/ModelFile.h"
@@ -26,10 +27,10 @@ ModelOverride parseModelOverride(const std::string& s, const std::string& origin
     o.field = s.substr(dot + 1, fieldEnd - dot - 1);
     if (o.field.empty()) throw InputError(origin, s, "the field name is empty (expected BUNDLE.FIELD=VALUE)");
     const std::string value = s.substr(eq + 1);
-    char* end = nullptr;
-    o.value = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(o.value))
-        throw InputError(origin, s, "the value '" + value + "' is not a finite number");
+    const DecimalNumber v = parseDecimal(value);
+    o.value = v.value;
+    if (!v.ok() || !std::isfinite(o.value))
+        throw InputError(origin, s, "the value '" + value + "' is not a finite decimal number");
     return o;
 }
 

@@ -1,5 +1,7 @@
 #include "program/NumericOption.h"
 
+#include "kneesim/DecimalNumber.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,12 +19,11 @@ std::string bounds(double min, double max, bool lowOpen) {
 }  // namespace
 
 std::string checkFiniteNumber(const std::string& text, double min, double max, bool lowOpen) {
-    const char* begin = text.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(begin, &end);
-    if (end == begin || *end != '\0') return "expected a number, got '" + text + "'";
-    if (!std::isfinite(v) || errno == ERANGE) return "expected a finite number, got '" + text + "'";
+    // Decimal notation only, the same rule as every reader (DecimalNumber.h).
+    const DecimalNumber parsed = parseDecimal(text);
+    if (parsed.problem == DecimalNumber::Problem::NotANumber) return "expected a number, got '" + text + "'";
+    const double v = parsed.value;
+    if (!parsed.ok() || !std::isfinite(v)) return "expected a finite number, got '" + text + "'";
     if (v < min || v > max || (lowOpen && v == min))
         return "expected a number in " + bounds(min, max, lowOpen) + ", got '" + text + "'";
     return {};

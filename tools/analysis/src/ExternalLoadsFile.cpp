@@ -1,4 +1,5 @@
 #include "kneesim/ExternalLoadsFile.h"
+#include "kneesim/DecimalNumber.h"
 
 #include "kneesim/InputError.h"
 
@@ -161,10 +162,9 @@ private:
     double number(const pugi::xml_node& node) const {
         const std::string s = trimmed(node.text().get());
         if (s.empty()) return -1.0;  // OpenSim's default for an empty element: no filtering
-        errno = 0;
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (errno != 0 || end != s.c_str() + s.size() || !std::isfinite(v))
+        const DecimalNumber parsed = parseDecimal(s);
+        const double v = parsed.value;
+        if (!parsed.ok() || !std::isfinite(v))
             throw InputError(origin_, "line " + std::to_string(line(node)) + ": <" + node.name() + ">",
                              "expected a number (Hz; negative for no filtering), found '" + s + "'");
         return v;
