@@ -49,7 +49,7 @@ void declareOptions(CLI::App& app, CommandLine& cl) {
     app.add_option("--knees", cl.knees, "knees to run, comma-separated (default: all of the study's)")->delimiter(',');
     app.add_option("--jobs", cl.jobs, "knees run at once as worker processes (default: all cores)")
         ->capture_default_str()
-        ->check(CLI::Range(1, 256));
+        ->check(program::WholeNumberRange(1, 256));
     cl.modelChanges.declare(app);  // every knee's model
     app.add_option("--ik", cl.ik, "OpenSim inverse-kinematics .mot (replaces the study's trial)");
     app.add_option("--grf", cl.grf, "ground-reaction .mot (replaces the ExternalLoads file's datafile)");

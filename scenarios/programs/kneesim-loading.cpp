@@ -53,7 +53,7 @@ void declareOptions(CLI::App& app, CommandLine& cl) {
                  "stiffness perturbed under every condition, one worker process per case");
     app.add_option("--jobs", cl.jobs, "sweep worker processes (default: all cores)")
         ->capture_default_str()
-        ->check(CLI::Range(1, 256));
+        ->check(program::WholeNumberRange(1, 256));
     app.add_flag("--resume", cl.resume,
                  "sweep: take complete cases from an earlier sweep at --out (or its .interrupted / .failed)");
     app.add_flag("--sweep-case", cl.sweepCase,

@@ -44,6 +44,19 @@ CLI::Validator FiniteNonNegative(double max) {
                           "FiniteNonNegative");
 }
 
+CLI::Validator WholeNumberRange(int min, int max) {
+    return CLI::Validator(
+        [min, max](std::string& text) -> std::string {
+            const DecimalNumber parsed = parseDecimal(text);
+            const double v = parsed.value;
+            if (!parsed.ok() || !std::isfinite(v) || v != std::floor(v) || v < min || v > max)
+                return "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" +
+                       text + "'";
+            return {};
+        },
+        "WHOLE in [" + std::to_string(min) + ", " + std::to_string(max) + "]", "WholeNumberRange");
+}
+
 std::string exactNumberArgument(double value) {
     char b[40];
     std::snprintf(b, sizeof b, "%.17g", value);

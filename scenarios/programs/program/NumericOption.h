@@ -20,6 +20,10 @@ CLI::Validator FinitePositive(double max = std::numeric_limits<double>::max());
 /// Finite and within [0, max].
 CLI::Validator FiniteNonNegative(double max = std::numeric_limits<double>::max());
 
+/// A whole number within [min, max] (a count: --jobs, --steps): "abc" and
+/// "2.5" get "expected a whole number in [min, max]", not CLI11's "not in range".
+CLI::Validator WholeNumberRange(int min, int max);
+
 /// A number as an option value a worker process reads back exactly (17
 /// significant digits, "%.17g"): std::to_string's six decimals gave workers a
 /// rounded --duration or --cycle-fraction, so a run with worker processes ended
