@@ -9,6 +9,7 @@
 //   gait_ext_loads_torso.xml      an entry FP4 on 'torso', a body neither mapped nor ignored
 //   gait_ext_loads_twice.xml      FP2's columns on calcn_r a second time (FP2b): the GRF would count twice
 //   gait_ext_loads_typo.xml       FP1 with <point_expresed_in_body> (misspelt; its default was taken)
+//   gait_ext_loads_no_point.xml   FP2 (the right foot's plate) with an empty <point_identifier>
 #include "TestFolder.h"
 
 #include <filesystem>
@@ -119,6 +120,10 @@ inline void writeGaitFixtures(const std::filesystem::path& f, const std::filesys
     const size_t p = typo.find("<point_expressed_in_body>ground</point_expressed_in_body>");
     if (p != std::string::npos) typo.replace(p, 57, "<point_expresed_in_body>ground</point_expresed_in_body>");
     writeFile(f / "gait_ext_loads_typo.xml", typo);
+    std::string noPoint = plain;
+    const size_t q = noPoint.find("<point_identifier>ground_force_2_p</point_identifier>");
+    if (q != std::string::npos) noPoint.replace(q, 53, "<point_identifier></point_identifier>");
+    writeFile(f / "gait_ext_loads_no_point.xml", noPoint);
 }
 
 }  // namespace kneesim::test

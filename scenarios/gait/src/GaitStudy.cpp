@@ -225,6 +225,16 @@ GaitTrial loadGaitTrial(const GaitStudy& st, const KneeModel& model) {
     if (g.modelForces.empty())
         throw InputError(st.externalLoadsFile, "ExternalForce",
                          "no entry acts on a body of the model (the mapping's bodies)");
+    // A ground reaction acts at its centre of pressure: an entry without one
+    // would put the whole GRF at the foot's origin (OpenSim's default) and
+    // silently change every joint moment.
+    for (const ExternalForceEntry& e : g.modelForces)
+        if (e.pointIdentifier.empty())
+            throw InputError(st.externalLoadsFile,
+                             "line " + std::to_string(e.line) + ": ExternalForce '" + e.name + "'",
+                             "no <point_identifier>: a ground reaction on '" + e.appliedToBody +
+                                 "' needs its centre-of-pressure columns (without them the force would act at the "
+                                 "body's origin)");
     // Low-pass (zero lag), then a C2 spline per coordinate (value, speed, acceleration).
     TimeSeriesColumns cols;
     cols.path = st.ikFile;
