@@ -268,11 +268,11 @@ std::string Report::json() const {
     return d_->json.dump(2) + "\n";
 }
 
-void Report::write(const std::string& dir) const {
+void Report::write(const std::string& dir, const std::string& stem) const {
     if (!fs::is_directory(dir))
         throw std::runtime_error("the results folder '" + dir + "' does not exist (removed while the run wrote it?)");
-    writeTextFileAtomically((fs::path(dir) / "summary.md").string(), markdown(dir));
-    writeTextFileAtomically((fs::path(dir) / "summary.json").string(), json());
+    writeTextFileAtomically((fs::path(dir) / (stem + ".md")).string(), markdown(dir));
+    writeTextFileAtomically((fs::path(dir) / (stem + ".json")).string(), json());
 }
 
 }  // namespace kneesim

@@ -77,9 +77,9 @@ public:
     /// Markdown; paths relative to resultsDir (see displayPath).
     std::string markdown(const std::string& resultsDir = "") const;
     std::string json() const;
-    /// dir/summary.md and dir/summary.json, each atomically; dir must exist
+    /// dir/<stem>.md and dir/<stem>.json, each atomically; dir must exist
     /// (a results folder that vanished is an error, not recreated).
-    void write(const std::string& dir) const;
+    void write(const std::string& dir, const std::string& stem = "summary") const;
 
 private:
     struct Data;
