@@ -118,7 +118,7 @@ def _plain(value):
     return value
 
 
-def _names(keyword, value):
+def _names(value):
     """One name or a list of names (never the characters of a string)."""
     if value is None:
         return []
@@ -164,8 +164,8 @@ def run_laxity(study=None, model=None, tests=None, angles=None, remove=None, set
     ``progress(d)`` is called before each run with d = {"done", "total",
     "what", "warning"}; an exception it raises stops the suite (raised after
     the results are written)."""
-    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model), _names("tests", tests),
-                _numbers("angles", angles), _names("remove", remove), _names("set", set), steps, ap_offset_ml_mm,
+    return _run(_kneesim._run_laxity, out, False, _plain(study or ""), _plain(model), _names(tests),
+                _numbers("angles", angles), _names(remove), _names(set), steps, ap_offset_ml_mm,
                 passive_max_flexion, tolerance, settle_attempts, bool(passive_dynamic), progress=progress)
 
 

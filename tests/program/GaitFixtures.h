@@ -91,39 +91,39 @@ inline void writeGaitFixtures(const std::filesystem::path& f, const std::filesys
     const size_t b = mapping.find("[[coordinates]]", a + 1);
     if (a != std::string::npos && b != std::string::npos) mapping.erase(a, b - a);
     writeFile(f / "gait_mapping_no_knee.toml", mapping);
-    std::string xml = readFile(gait / "overground_17_ext_loads.xml");
-    // A fourth entry, on the torso (FP1's columns): the feet keep their plates.
-    const size_t c = xml.find("<objects>");
-    if (c != std::string::npos)
-        xml.insert(c + 9,
-                   "\n<ExternalForce name=\"FP4\"><applied_to_body>torso</applied_to_body>"
-                   "<force_identifier>ground_force_1_v</force_identifier>"
-                   "<point_identifier>ground_force_1_p</point_identifier></ExternalForce>");
-    const size_t d = xml.find("<datafile>overground_17_grf.mot</datafile>");
-    if (d != std::string::npos)
-        xml.replace(d, 42, "<datafile>" + (gait / "overground_17_grf.mot").string() + "</datafile>");
-    writeFile(f / "gait_ext_loads_torso.xml", xml);
-    // The plain trial's entries with the datafile made absolute, then one defect each.
+    // The built-in ExternalLoads file with its datafile made absolute (the
+    // fixtures live elsewhere), then one defect per fixture.
     std::string plain = readFile(gait / "overground_17_ext_loads.xml");
-    const size_t e = plain.find("<datafile>overground_17_grf.mot</datafile>");
-    if (e != std::string::npos)
-        plain.replace(e, 42, "<datafile>" + (gait / "overground_17_grf.mot").string() + "</datafile>");
-    std::string twice = plain;
-    const size_t o = twice.find("<objects>");
-    if (o != std::string::npos)
-        twice.insert(o + 9,
-                     "\n<ExternalForce name=\"FP2b\"><applied_to_body>calcn_r</applied_to_body>"
-                     "<force_identifier>ground_force_2_v</force_identifier>"
-                     "<point_identifier>ground_force_2_p</point_identifier></ExternalForce>");
-    writeFile(f / "gait_ext_loads_twice.xml", twice);
-    std::string typo = plain;
-    const size_t p = typo.find("<point_expressed_in_body>ground</point_expressed_in_body>");
-    if (p != std::string::npos) typo.replace(p, 57, "<point_expresed_in_body>ground</point_expresed_in_body>");
-    writeFile(f / "gait_ext_loads_typo.xml", typo);
-    std::string noPoint = plain;
-    const size_t q = noPoint.find("<point_identifier>ground_force_2_p</point_identifier>");
-    if (q != std::string::npos) noPoint.replace(q, 53, "<point_identifier></point_identifier>");
-    writeFile(f / "gait_ext_loads_no_point.xml", noPoint);
+    const size_t d = plain.find("<datafile>overground_17_grf.mot</datafile>");
+    if (d != std::string::npos)
+        plain.replace(d, 42, "<datafile>" + (gait / "overground_17_grf.mot").string() + "</datafile>");
+    // A further entry first in <objects>.
+    auto withEntry = [&](const std::string& entry) {
+        std::string x = plain;
+        const size_t o = x.find("<objects>");
+        if (o != std::string::npos) x.insert(o + 9, "\n" + entry);
+        return x;
+    };
+    // One occurrence of `from` (the first) replaced by `to`.
+    auto withReplaced = [&](const std::string& from, const std::string& to) {
+        std::string x = plain;
+        const size_t at = x.find(from);
+        if (at != std::string::npos) x.replace(at, from.size(), to);
+        return x;
+    };
+    // A fourth entry, on the torso (FP1's columns): the feet keep their plates.
+    writeFile(f / "gait_ext_loads_torso.xml",
+              withEntry("<ExternalForce name=\"FP4\"><applied_to_body>torso</applied_to_body>"
+                        "<force_identifier>ground_force_1_v</force_identifier>"
+                        "<point_identifier>ground_force_1_p</point_identifier></ExternalForce>"));
+    writeFile(f / "gait_ext_loads_twice.xml",
+              withEntry("<ExternalForce name=\"FP2b\"><applied_to_body>calcn_r</applied_to_body>"
+                        "<force_identifier>ground_force_2_v</force_identifier>"
+                        "<point_identifier>ground_force_2_p</point_identifier></ExternalForce>"));
+    writeFile(f / "gait_ext_loads_typo.xml", withReplaced("<point_expressed_in_body>ground</point_expressed_in_body>",
+                                                          "<point_expresed_in_body>ground</point_expresed_in_body>"));
+    writeFile(f / "gait_ext_loads_no_point.xml", withReplaced("<point_identifier>ground_force_2_p</point_identifier>",
+                                                              "<point_identifier></point_identifier>"));
 }
 
 }  // namespace kneesim::test

@@ -178,19 +178,33 @@ Report& Report::value(const std::string& key, const std::vector<std::string>& v)
     return *this;
 }
 
-Report& Report::table(const std::string& key, std::vector<ReportColumn> columns,
-                      std::vector<std::vector<ReportCell>> rows, const std::string& title) {
+namespace {
+
+// Rows as an array of objects: cell c under keys[c] (dotted keys nest; an
+// empty key or a ReportOmit cell is left out). `what` names the caller in the
+// error for a row of the wrong width.
+nlohmann::json rowObjects(const std::vector<std::string>& keys, const std::vector<std::vector<ReportCell>>& rows,
+                          const std::string& what) {
     nlohmann::json array = nlohmann::json::array();
     for (const auto& row : rows) {
-        if (row.size() != columns.size())
-            throw std::invalid_argument("Report::table '" + key + "': a row has " + std::to_string(row.size()) +
-                                        " cells for " + std::to_string(columns.size()) + " columns");
+        if (row.size() != keys.size())
+            throw std::invalid_argument(what + ": a row has " + std::to_string(row.size()) + " cells for " +
+                                        std::to_string(keys.size()) + " columns");
         nlohmann::json o = nlohmann::json::object();
-        for (size_t c = 0; c < columns.size(); ++c)
-            if (!columns[c].key.empty() && !std::holds_alternative<ReportOmit>(row[c]))
-                at(o, columns[c].key) = cellJson(row[c]);
+        for (size_t c = 0; c < keys.size(); ++c)
+            if (!keys[c].empty() && !std::holds_alternative<ReportOmit>(row[c])) at(o, keys[c]) = cellJson(row[c]);
         array.push_back(o);
     }
+    return array;
+}
+
+}  // namespace
+
+Report& Report::table(const std::string& key, std::vector<ReportColumn> columns,
+                      std::vector<std::vector<ReportCell>> rows, const std::string& title) {
+    std::vector<std::string> keys;
+    for (const ReportColumn& c : columns) keys.push_back(c.key);
+    const nlohmann::json array = rowObjects(keys, rows, "Report::table '" + key + "'");
     if (!key.empty()) at(d_->json, key) = array;
     Block b{Block::Table};
     b.key = key;
@@ -203,17 +217,12 @@ Report& Report::table(const std::string& key, std::vector<ReportColumn> columns,
 
 Report& Report::jsonRows(const std::string& key, const std::vector<std::string>& keys,
                          const std::vector<std::vector<ReportCell>>& rows) {
-    nlohmann::json array = nlohmann::json::array();
-    for (const auto& row : rows) {
-        if (row.size() != keys.size())
-            throw std::invalid_argument("Report::jsonRows '" + key + "': a row has " + std::to_string(row.size()) +
-                                        " cells for " + std::to_string(keys.size()) + " keys");
-        nlohmann::json o = nlohmann::json::object();
-        for (size_t c = 0; c < keys.size(); ++c)
-            if (!std::holds_alternative<ReportOmit>(row[c])) at(o, keys[c]) = cellJson(row[c]);
-        array.push_back(o);
-    }
-    at(d_->json, key) = array;
+    at(d_->json, key) = rowObjects(keys, rows, "Report::jsonRows '" + key + "'");
+    return *this;
+}
+
+Report& Report::value(const std::string& key, const ReportCell& cell) {
+    if (!std::holds_alternative<ReportOmit>(cell)) at(d_->json, key) = cellJson(cell);
     return *this;
 }
 

@@ -122,22 +122,14 @@ void addCheckCells(std::vector<ReportCell>& row, const BandCheck& c) {
     row.push_back(c.hasBand ? ReportCell(std::string(bandVerdictName(c.verdict))) : ReportCell(std::monostate{}));
     row.push_back(c.known.has_value());
 }
-// The same fields as JSON values of the report under `prefix`.
+// The same fields as JSON values of the report under `prefix` (the passive
+// sweep's one check is not a table row).
 void addCheckValues(Report& rep, const std::string& prefix, const BandCheck& c) {
-    rep.value(prefix + "quantity", c.quantity);
-    rep.value(prefix + "value", c.value);
-    if (c.hasBand) {
-        rep.value(prefix + "band.mean", c.band.mean);
-        rep.value(prefix + "band.spread", c.band.spread);
-        rep.value(prefix + "band.lower", c.band.lower());
-        rep.value(prefix + "band.upper", c.band.upper());
-        rep.value(prefix + "band.interpolated", c.band.interpolated);
-        rep.value(prefix + "band.source", c.band.source);
-        rep.value(prefix + "verdict", std::string(bandVerdictName(c.verdict)));
-    } else {
-        rep.value(prefix + "verdict", std::nan(""));  // null: no band to judge by
-    }
-    rep.value(prefix + "known_outside", c.known.has_value());
+    std::vector<ReportColumn> cols;
+    addCheckColumns(cols, prefix);
+    std::vector<ReportCell> cells;
+    addCheckCells(cells, c);
+    for (size_t k = 0; k < cols.size(); ++k) rep.value(cols[k].key, cells[k]);
 }
 BandCheck coupledCheck(const LaxitySuiteResults& r, const LoadCurve& c) {
     const double coupled = c.steps.empty() || c.steps.back().load <= 0 ? NAN : c.steps.back().coupledRotation_deg;

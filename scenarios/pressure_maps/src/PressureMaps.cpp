@@ -263,7 +263,6 @@ std::vector<PressureMapRecord> writePressureMapsForResults(const std::string& re
     for (double t : times_s) checkCovered(states, statesPath, t, "--times");  // before the model is built
     KneeModel model(loadChangedModel(modelFile, nullptr, detail::modelChangesFromJson(js, summaryPath),
                                      summaryPath + ": model_changes"));
-    requireContact(model);
     StatesReplay replay(model, states, statesPath);
     std::vector<PressureMapInstant> instants;
     for (double t : times_s) instants.push_back({timeLabel(t), "requested", t});

@@ -67,6 +67,8 @@ public:
     Report& value(const std::string& key, bool v);
     Report& value(const std::string& key, const std::string& v);
     Report& value(const std::string& key, const std::vector<std::string>& v);
+    /// A table cell's value as a JSON value (a ReportOmit cell writes nothing).
+    Report& value(const std::string& key, const ReportCell& cell);
     Report& table(const std::string& key, std::vector<ReportColumn> columns, std::vector<std::vector<ReportCell>> rows,
                   const std::string& title = "");
     /// JSON only: an array of row objects with these keys (e.g. records a
